@@ -1,0 +1,9 @@
+#pragma once
+// The pybind11 module surfctl._core is split one file per concept; each file defines
+// one bind_* function that module.cpp calls. No logic lives in the bindings: they
+// convert arguments and forward to the C++ library.
+#include <pybind11/pybind11.h>
+
+namespace surfctl::python {
+void bind_robot_model(pybind11::module_& m);
+}  // namespace surfctl::python

@@ -1,0 +1,9 @@
+#include "bindings.hpp"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "surfctl C++ core (kinematics, dynamics, geometry, controllers, plants)";
+#ifdef SURFCTL_VERSION
+  m.attr("__version__") = SURFCTL_VERSION;
+#endif
+  surfctl::python::bind_robot_model(m);
+}

@@ -1,0 +1,174 @@
+#pragma once
+// RobotModel: a serial arm read from URDF (urdfdom), with kinematics and dynamics
+// computed by Orocos KDL on a chain we build ourselves (no kdl_parser; see
+// DESIGN.md §1).
+//
+// Real-time contract (in the spirit of Pinocchio's Model + Data): construction
+// parses and pre-allocates everything; afterwards every query below marked
+// "allocation-free" performs no heap allocation. A RobotModel holds mutable
+// workspace (the last kinematics update and KDL solver scratch), so one instance
+// must not be used from two threads at once: copy it per thread (copies are
+// independent and cheap).
+//
+// Frames: `world` is the simulation frame; `base` is the URDF base link, placed in
+// the world by basePlacement(). Every pose, point, axis and Jacobian returned here is
+// in the world frame unless its name says otherwise.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace surfctl {
+
+enum class JointType { Revolute, Continuous, Prismatic };
+
+/// One collision primitive of a link, as written in the URDF <collision> block.
+struct CollisionShape {
+  enum class Type { Sphere, Box, Cylinder, Mesh };
+  Type type = Type::Sphere;
+  Eigen::Isometry3d link_T_shape = Eigen::Isometry3d::Identity();  ///< shape pose in its link frame
+  /// Sphere: (radius, 0, 0). Box: full edge lengths (x, y, z). Cylinder: (radius, length, 0),
+  /// axis along the shape frame's z. Mesh: unused (meshes are reported, not used).
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  std::string mesh_filename;
+};
+
+/// Mass properties of a link: COM in the link frame, inertia about the COM in link axes.
+struct LinkInertial {
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+};
+
+/// A link of the chain from the base link (index 0) to the tool link (last index).
+struct LinkInfo {
+  std::string name;
+  /// Number of actuated joints between the base and this link: columns of a point
+  /// Jacobian on this link beyond this count are zero.
+  int joints_before = 0;
+  /// Index of the actuated joint whose motion moves this link directly relative to its
+  /// parent link, or -1 when the link is attached by a fixed joint (or is the base).
+  int joint_index = -1;
+  bool has_inertial = false;
+  LinkInertial inertial;
+  std::vector<CollisionShape> collisions;
+  /// The URDF joint origin that attaches this link to its parent link (identity for the base).
+  Eigen::Isometry3d parent_T_link_at_zero = Eigen::Isometry3d::Identity();
+};
+
+/// An actuated joint, in chain order.
+struct JointInfo {
+  std::string name;
+  JointType type = JointType::Revolute;
+  int link_index = 0;                  ///< the child link this joint moves
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit axis in the child link frame
+  double lower = 0.0, upper = 0.0;     ///< position limits (rad or m); ±inf for continuous
+  double velocity = 0.0;               ///< velocity limit (rad/s or m/s)
+  double effort = 0.0;                 ///< effort limit (N·m or N)
+};
+
+class RobotModel {
+ public:
+  /// Parse a URDF file and build the chain base_link → tool_link. The tool point is
+  /// `tool_offset` expressed in the tool link frame. Throws std::invalid_argument with a
+  /// message naming the file, link, joint or field that is wrong.
+  static RobotModel fromUrdfFile(const std::string& path, const std::string& base_link,
+                                 const std::string& tool_link,
+                                 const Eigen::Vector3d& tool_offset = Eigen::Vector3d::Zero());
+  /// Same as fromUrdfFile, from the XML text itself.
+  static RobotModel fromUrdfString(const std::string& xml, const std::string& base_link,
+                                   const std::string& tool_link,
+                                   const Eigen::Vector3d& tool_offset = Eigen::Vector3d::Zero());
+
+  RobotModel(const RobotModel& other);
+  RobotModel& operator=(const RobotModel& other);
+  RobotModel(RobotModel&&) noexcept;
+  RobotModel& operator=(RobotModel&&) noexcept;
+  ~RobotModel();
+
+  // ---------------------------------------------------------------- description
+  int dof() const;
+  const std::string& name() const;
+  const std::string& baseLink() const;
+  const std::string& toolLink() const;
+  const std::vector<LinkInfo>& links() const;
+  const std::vector<JointInfo>& joints() const;
+  /// Index in links() of a link of the chain; throws std::invalid_argument naming it.
+  int linkIndex(const std::string& link_name) const;
+  int toolLinkIndex() const;
+  const Eigen::Vector3d& toolOffset() const;
+  void setToolOffset(const Eigen::Vector3d& tool_offset);
+  /// True when every moving link has an <inertial>; dynamics queries need it.
+  bool hasDynamics() const;
+  /// Total mass of the moving links (kg).
+  double movingMass() const;
+
+  // ---------------------------------------------------------------- placement
+  void setBasePlacement(const Eigen::Isometry3d& world_T_base);
+  const Eigen::Isometry3d& basePlacement() const;
+  /// Gravity in the world frame (default (0, 0, -9.81) m/s²).
+  void setGravity(const Eigen::Vector3d& gravity_world);
+  const Eigen::Vector3d& gravity() const;
+
+  // ---------------------------------------------------------------- limits
+  const Eigen::VectorXd& positionLower() const;
+  const Eigen::VectorXd& positionUpper() const;
+  const Eigen::VectorXd& velocityLimit() const;
+  const Eigen::VectorXd& effortLimit() const;
+  /// Override the URDF's limits (sizes dof; lower < upper; velocity > 0).
+  void setPositionLimits(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper);
+  void setVelocityLimits(const Eigen::VectorXd& velocity);
+  /// Throws std::invalid_argument when q has the wrong size or a NaN/inf entry.
+  void checkConfiguration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what = "q") const;
+
+  // ---------------------------------------------------------------- kinematics
+  /// Compute every link frame and joint axis at q. Allocation-free. The queries below
+  /// that take no q read this cache. q must have size dof() (checked by assertion only:
+  /// this is the hot path; use checkConfiguration at the boundary).
+  void updateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// world_T_link at the last update. Allocation-free.
+  const Eigen::Isometry3d& linkPose(int link) const;
+  /// The tool frame: the tool link frame moved to the tool point. Allocation-free.
+  Eigen::Isometry3d toolPose() const;
+  Eigen::Vector3d toolPoint() const;
+  /// World position of a point fixed in a link. Allocation-free.
+  Eigen::Vector3d pointPosition(int link, const Eigen::Vector3d& p_link) const;
+  /// 3×dof linear Jacobian of a point fixed in a link, d(point)/dq. Allocation-free;
+  /// J must be pre-sized 3×dof.
+  void pointJacobian(int link, const Eigen::Vector3d& p_link, Eigen::Ref<Eigen::MatrixXd> J) const;
+  /// 6×dof geometric Jacobian of the tool point (rows 0–2 linear, 3–5 angular). Allocation-free.
+  void toolJacobian(Eigen::Ref<Eigen::MatrixXd> J) const;
+  /// Joint i's unit axis and a point on it, in the world frame, at the last update.
+  const Eigen::Vector3d& jointAxisWorld(int joint) const;
+  const Eigen::Vector3d& jointOriginWorld(int joint) const;
+
+  /// Convenience: updateKinematics(q) then toolPose().
+  Eigen::Isometry3d forwardKinematics(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// Convenience: updateKinematics(q) then toolJacobian(J).
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::MatrixXd> J);
+
+  // ---------------------------------------------------------------- dynamics (KDL)
+  // All allocation-free, outputs pre-sized; they throw std::logic_error when the model
+  // has no inertials (hasDynamics() is false) — a setup error, never a hot-path one for a
+  // model that passed that check.
+  /// Joint-space inertia matrix M(q), dof×dof.
+  void massMatrix(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::MatrixXd> M);
+  /// The Coriolis and centrifugal torques C(q, q̇) q̇.
+  void coriolis(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                Eigen::Ref<Eigen::VectorXd> c);
+  /// The gravity torques G(q) for the world gravity and the base placement.
+  void gravityTorque(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> g);
+  /// τ = M(q) q̈ + C(q, q̇) q̇ + G(q) by recursive Newton–Euler (KDL's RNE solver).
+  void inverseDynamics(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                       const Eigen::Ref<const Eigen::VectorXd>& qdd, Eigen::Ref<Eigen::VectorXd> tau);
+
+ public:
+  struct Impl;  ///< opaque: KDL objects and workspace stay out of the public header
+ private:
+  explicit RobotModel(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace surfctl

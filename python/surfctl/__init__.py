@@ -1,0 +1,9 @@
+"""surfctl: compliant surface tasks for redundant robot arms.
+
+The C++ core lives in :mod:`surfctl._core`; this package re-exports it and adds
+scenario files, logs, figures and the command line.
+"""
+from ._core import JointInfo, JointType, RobotModel, __version__
+from .models import data_path, pa10
+
+__all__ = ["JointInfo", "JointType", "RobotModel", "__version__", "data_path", "pa10"]

@@ -1,0 +1,37 @@
+#include "test_support.hpp"
+
+namespace surfctl::test {
+
+std::string dataPath(const std::string& file) { return std::string(SURFCTL_DATA_DIR) + "/" + file; }
+
+RobotModel pa10(const Eigen::Vector3d& tool_offset) {
+  return RobotModel::fromUrdfFile(dataPath("pa10.urdf"), "base_link", "tool_link", tool_offset);
+}
+
+Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng, double margin) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Eigen::VectorXd q(model.dof());
+  for (int i = 0; i < model.dof(); ++i) {
+    const double lo = model.positionLower()[i], hi = model.positionUpper()[i];
+    const double span = hi - lo;
+    q[i] = lo + span * (margin + (1.0 - 2.0 * margin) * unit(rng));
+  }
+  return q;
+}
+
+Eigen::MatrixXd centralDifference(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
+                                  const Eigen::VectorXd& x, double h) {
+  const Eigen::VectorXd f0 = f(x);
+  Eigen::MatrixXd J(f0.size(), x.size());
+  Eigen::VectorXd xp = x, xm = x;
+  for (int j = 0; j < x.size(); ++j) {
+    xp[j] = x[j] + h;
+    xm[j] = x[j] - h;
+    J.col(j) = (f(xp) - f(xm)) / (2.0 * h);
+    xp[j] = x[j];
+    xm[j] = x[j];
+  }
+  return J;
+}
+
+}  // namespace surfctl::test

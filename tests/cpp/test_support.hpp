@@ -1,0 +1,26 @@
+#pragma once
+// Shared helpers for the C++ tests: the packaged PA10 model, seeded random
+// configurations, and central finite differences.
+#include <Eigen/Core>
+#include <functional>
+#include <random>
+#include <string>
+
+#include "surfctl/robot_model.hpp"
+
+namespace surfctl::test {
+
+/// Path of a file in python/surfctl/data (the package's data directory).
+std::string dataPath(const std::string& file);
+
+/// The packaged PA10-7C, chain base_link → tool_link, with the given tool offset.
+RobotModel pa10(const Eigen::Vector3d& tool_offset = Eigen::Vector3d(0.0, 0.0, 0.1));
+
+/// A configuration drawn uniformly inside the joint limits shrunk by `margin` (fraction of the range).
+Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng, double margin = 0.05);
+
+/// Central difference of a vector function f: R^n → R^m, column j = (f(x+h e_j) − f(x−h e_j)) / 2h.
+Eigen::MatrixXd centralDifference(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
+                                  const Eigen::VectorXd& x, double h = 1e-6);
+
+}  // namespace surfctl::test
