@@ -6,4 +6,5 @@
 
 namespace surfctl::python {
 void bind_robot_model(pybind11::module_& m);
+void bind_geometry(pybind11::module_& m);
 }  // namespace surfctl::python

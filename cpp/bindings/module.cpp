@@ -6,4 +6,5 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = SURFCTL_VERSION;
 #endif
   surfctl::python::bind_robot_model(m);
+  surfctl::python::bind_geometry(m);
 }

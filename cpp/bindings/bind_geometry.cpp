@@ -1,0 +1,220 @@
+// Geometry: surfaces (closest point, frames), belt zones, obstacle clearances.
+// Points and vectors cross as numpy arrays; wrong lengths are ValueErrors naming the
+// argument (array_checks.hpp); std::invalid_argument from the library is a ValueError.
+#include <pybind11/stl.h>
+
+#include <sstream>
+
+#include "array_checks.hpp"
+#include "bindings.hpp"
+#include "surfctl/belt_zone.hpp"
+#include "surfctl/clearance.hpp"
+#include "surfctl/cylinder.hpp"
+#include "surfctl/ellipsoid.hpp"
+#include "surfctl/ellipsoid_obstacle.hpp"
+#include "surfctl/plane.hpp"
+#include "surfctl/sphere.hpp"
+#include "surfctl/surface.hpp"
+#include "surfctl/surface_region.hpp"
+
+namespace surfctl::python {
+
+namespace {
+
+Eigen::Matrix3d rotationArg(const py::object& obj, const char* name) {
+  if (obj.is_none()) return Eigen::Matrix3d::Identity();
+  return matrixArg(obj, 3, 3, name);
+}
+
+// The library validates the transform itself (orthonormal, last row 0 0 0 1).
+Eigen::Isometry3d poseArg(const py::handle& obj, const char* name) {
+  Eigen::Isometry3d T;
+  T.matrix() = matrixArg(obj, 4, 4, name);
+  return T;
+}
+
+std::string vec(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+const char* regionName(BeltRegion r) {
+  switch (r) {
+    case BeltRegion::Outside: return "OUTSIDE";
+    case BeltRegion::ExternalBelt: return "EXTERNAL_BELT";
+    case BeltRegion::InternalBelt: return "INTERNAL_BELT";
+    case BeltRegion::Inside: return "INSIDE";
+  }
+  return "?";
+}
+
+}  // namespace
+
+void bind_geometry(py::module_& m) {
+  py::class_<Projection>(m, "Projection", "Closest point of a point on a surface (Surface.project).")
+      .def_property_readonly("params", [](const Projection& p) { return Eigen::Vector2d(p.params); },
+                             "(s1, s2) of the closest point")
+      .def_property_readonly("point", [](const Projection& p) { return Eigen::Vector3d(p.point); })
+      .def_property_readonly("normal", [](const Projection& p) { return Eigen::Vector3d(p.normal); },
+                             "unit outward normal at the closest point")
+      .def_property_readonly("signed_distance", [](const Projection& p) { return p.signed_distance; },
+                             "sigma(p): > 0 outside, < 0 inside")
+      .def_property_readonly("gradient", [](const Projection& p) { return Eigen::Vector3d(p.gradient); },
+                             "grad sigma(p); equals normal unless the closest point is on a patch border")
+      .def("__repr__", [](const Projection& p) {
+        std::ostringstream s;
+        s << "<Projection params=(" << p.params[0] << ", " << p.params[1] << ") point=" << vec(p.point)
+          << " signed_distance=" << p.signed_distance << ">";
+        return s.str();
+      });
+
+  py::class_<ParamBounds>(m, "ParamBounds", "Parameter domain; periodic parameters accept any finite value.")
+      .def_readonly("s1_min", &ParamBounds::s1_min)
+      .def_readonly("s1_max", &ParamBounds::s1_max)
+      .def_readonly("s2_min", &ParamBounds::s2_min)
+      .def_readonly("s2_max", &ParamBounds::s2_max)
+      .def_readonly("s1_periodic", &ParamBounds::s1_periodic)
+      .def_readonly("s2_periodic", &ParamBounds::s2_periodic);
+
+  py::class_<Surface>(m, "Surface", "A C2 parametric surface g(s1, s2) with its closest-point query (abstract).")
+      .def("point", &Surface::point, py::arg("s1"), py::arg("s2"), "g(s1, s2)")
+      .def(
+          "tangents",
+          [](const Surface& s, double s1, double s2) {
+            const SurfaceTangents t = s.tangents(s1, s2);
+            return py::make_tuple(Eigen::Vector3d(t.d_s1), Eigen::Vector3d(t.d_s2));
+          },
+          py::arg("s1"), py::arg("s2"), "(dg/ds1, dg/ds2); dg/ds1 vanishes at a pole")
+      .def("normal", &Surface::normal, py::arg("s1"), py::arg("s2"), "unit outward normal, exact at the poles")
+      .def("is_pole", &Surface::isPole, py::arg("s1"), py::arg("s2"))
+      .def(
+          "project", [](const Surface& s, const py::object& p) { return s.project(vector3Arg(p, "p")); },
+          py::arg("p"), "closest point, signed distance and its gradient")
+      .def(
+          "signed_distance", [](const Surface& s, const py::object& p) { return s.signedDistance(vector3Arg(p, "p")); },
+          py::arg("p"))
+      .def(
+          "signed_distance_gradient",
+          [](const Surface& s, const py::object& p) { return s.signedDistanceGradient(vector3Arg(p, "p")); },
+          py::arg("p"))
+      .def("min_radius_of_curvature", &Surface::minRadiusOfCurvature,
+           "rho_m: smallest principal radius of curvature (inf for a plane)")
+      .def("param_bounds", &Surface::paramBounds)
+      .def("type_name", &Surface::typeName)
+      .def("__repr__", [](const Surface& s) { return "<" + s.typeName() + ">"; });
+
+  py::class_<Ellipsoid, Surface>(m, "Ellipsoid",
+                                 "g = c + R (a cos s2 cos s1, b cos s2 sin s1, c3 sin s2); poles at s2 = +-pi/2")
+      .def(py::init([](const py::object& center, const py::object& semi_axes, const py::object& rotation) {
+             return Ellipsoid(vector3Arg(center, "center"), vector3Arg(semi_axes, "semi_axes"),
+                              rotationArg(rotation, "rotation"));
+           }),
+           py::arg("center"), py::arg("semi_axes"), py::arg("rotation") = py::none())
+      .def_property_readonly("center", [](const Ellipsoid& e) { return Eigen::Vector3d(e.center()); })
+      .def_property_readonly("semi_axes", [](const Ellipsoid& e) { return Eigen::Vector3d(e.semiAxes()); })
+      .def_property_readonly("rotation", [](const Ellipsoid& e) { return Eigen::Matrix3d(e.rotation()); })
+      .def(
+          "implicit_value", [](const Ellipsoid& e, const py::object& p) { return e.implicitValue(vector3Arg(p, "p")); },
+          py::arg("p"), "sum (x_i/a_i)^2 - 1 in the ellipsoid frame (not a distance)");
+
+  py::class_<Sphere, Surface>(m, "Sphere")
+      .def(py::init([](const py::object& center, double radius) { return Sphere(vector3Arg(center, "center"), radius); }),
+           py::arg("center"), py::arg("radius"))
+      .def_property_readonly("center", [](const Sphere& s) { return Eigen::Vector3d(s.center()); })
+      .def_property_readonly("radius", &Sphere::radius);
+
+  py::class_<Plane, Surface>(m, "Plane", "Rectangular patch in the x-y plane of pose (4x4), normal = pose z axis")
+      .def(py::init([](const py::object& pose, double hu, double hv) { return Plane(poseArg(pose, "pose"), hu, hv); }),
+           py::arg("pose"), py::arg("half_extent_u"), py::arg("half_extent_v"))
+      .def_property_readonly("pose", [](const Plane& p) { return Eigen::Matrix4d(p.pose().matrix()); })
+      .def_property_readonly("half_extent_u", &Plane::halfExtentU)
+      .def_property_readonly("half_extent_v", &Plane::halfExtentV);
+
+  py::class_<Cylinder, Surface>(m, "Cylinder", "Finite cylindrical wall (no caps), axis = pose z axis")
+      .def(py::init([](const py::object& pose, double radius, double half_length) {
+             return Cylinder(poseArg(pose, "pose"), radius, half_length);
+           }),
+           py::arg("pose"), py::arg("radius"), py::arg("half_length"))
+      .def_property_readonly("pose", [](const Cylinder& c) { return Eigen::Matrix4d(c.pose().matrix()); })
+      .def_property_readonly("radius", &Cylinder::radius)
+      .def_property_readonly("half_length", &Cylinder::halfLength);
+
+  py::enum_<BeltRegion>(m, "BeltRegion", "OUTSIDE h > 2d, EXTERNAL_BELT d < h <= 2d, INTERNAL_BELT 0 <= h <= d, INSIDE h < 0")
+      .value("OUTSIDE", BeltRegion::Outside)
+      .value("EXTERNAL_BELT", BeltRegion::ExternalBelt)
+      .value("INTERNAL_BELT", BeltRegion::InternalBelt)
+      .value("INSIDE", BeltRegion::Inside);
+
+  py::class_<BeltState>(m, "BeltState", "Level, gap and region of the tip centre (BeltZone.state).")
+      .def_property_readonly("h", [](const BeltState& s) { return s.h; })
+      .def_property_readonly("grad_h", [](const BeltState& s) { return Eigen::Vector3d(s.grad_h); })
+      .def_property_readonly("gap", [](const BeltState& s) { return s.gap; })
+      .def_property_readonly("penetration", [](const BeltState& s) { return s.penetration; })
+      .def_property_readonly("projection", [](const BeltState& s) { return s.projection; })
+      .def_property_readonly("region", [](const BeltState& s) { return s.region; })
+      .def("__repr__", [](const BeltState& s) {
+        std::ostringstream o;
+        o << "<BeltState h=" << s.h << " gap=" << s.gap << " region=" << regionName(s.region) << ">";
+        return o.str();
+      });
+
+  const auto p3 = [](const py::object& p) { return vector3Arg(p, "p"); };
+  py::class_<BeltZone>(m, "BeltZone",
+                       "Belt zones around a surface for a tip sphere: h = sigma(p) - tip_radius + delta + eps_d")
+      .def(py::init<const Surface&, double, double, double>(), py::arg("surface"), py::arg("delta"), py::arg("eps_d"),
+           py::arg("tip_radius"))
+      .def_property_readonly("surface", &BeltZone::surface, py::return_value_policy::reference_internal,
+                             "the zone's own copy of the surface")
+      .def_property_readonly("delta", &BeltZone::delta)
+      .def_property_readonly("eps_d", &BeltZone::epsD)
+      .def_property_readonly("tip_radius", &BeltZone::tipRadius)
+      .def("h", [p3](const BeltZone& z, const py::object& p) { return z.h(p3(p)); }, py::arg("p"))
+      .def("h_gradient", [p3](const BeltZone& z, const py::object& p) { return z.hGradient(p3(p)); }, py::arg("p"))
+      .def("state", [p3](const BeltZone& z, const py::object& p) { return z.state(p3(p)); }, py::arg("p"))
+      .def("region", [p3](const BeltZone& z, const py::object& p) { return z.region(p3(p)); }, py::arg("p"))
+      .def("region_of", &BeltZone::regionOf, py::arg("h"))
+      .def("g_prime", &BeltZone::gPrime, py::arg("s1"), py::arg("s2"), "g - eps_d N (tip's deepest point at h = delta)")
+      .def("g1", &BeltZone::g1, py::arg("s1"), py::arg("s2"), "g - (delta + eps_d) N (h = 0)")
+      .def("g2", &BeltZone::g2, py::arg("s1"), py::arg("s2"), "g + (delta - eps_d) N (h = 2 delta)")
+      .def("tip_center_at", &BeltZone::tipCenterAt, py::arg("s1"), py::arg("s2"), py::arg("h"),
+           "tip centre above g(s1, s2) on level h")
+      .def("beta_b", &BeltZone::betaB, py::arg("h"))
+      .def("beta_b_derivative", &BeltZone::betaBDerivative, py::arg("h"));
+
+  py::class_<Clearance>(m, "Clearance", "Metric clearance of a sphere (metres) and its gradient w.r.t. the centre.")
+      .def_property_readonly("value", [](const Clearance& c) { return c.value; })
+      .def_property_readonly("gradient", [](const Clearance& c) { return Eigen::Vector3d(c.gradient); })
+      .def("__repr__", [](const Clearance& c) {
+        std::ostringstream o;
+        o << "<Clearance value=" << c.value << " gradient=" << vec(c.gradient) << ">";
+        return o.str();
+      });
+
+  py::class_<EllipsoidObstacle>(m, "EllipsoidObstacle", "Solid ellipsoid obstacle; clearance = sigma(p) - r")
+      .def(py::init([](const py::object& center, const py::object& semi_axes, const py::object& rotation) {
+             return EllipsoidObstacle(vector3Arg(center, "center"), vector3Arg(semi_axes, "semi_axes"),
+                                      rotationArg(rotation, "rotation"));
+           }),
+           py::arg("center"), py::arg("semi_axes"), py::arg("rotation") = py::none())
+      .def_property_readonly("shape", &EllipsoidObstacle::shape, py::return_value_policy::reference_internal)
+      .def(
+          "clearance",
+          [p3](const EllipsoidObstacle& o, const py::object& p, double r) { return o.clearance(p3(p), r); },
+          py::arg("p"), py::arg("r"), "clearance of the sphere (centre p, radius r)");
+
+  py::class_<SurfaceRegion>(m, "SurfaceRegion", "Ball the tool point must avoid; clearance = |p - c| - radius - r")
+      .def(py::init([](const py::object& center, double radius) {
+             return SurfaceRegion(vector3Arg(center, "center"), radius);
+           }),
+           py::arg("center"), py::arg("radius"))
+      .def_property_readonly("center", [](const SurfaceRegion& s) { return Eigen::Vector3d(s.center()); })
+      .def_property_readonly("radius", &SurfaceRegion::radius)
+      .def(
+          "clearance", [p3](const SurfaceRegion& s, const py::object& p, double r) { return s.clearance(p3(p), r); },
+          py::arg("p"), py::arg("r"))
+      .def("intersects_surface", &SurfaceRegion::intersectsSurface, py::arg("surface"),
+           "True when the ball reaches the surface: |sigma(center)| < radius");
+}
+
+}  // namespace surfctl::python

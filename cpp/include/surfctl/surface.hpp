@@ -1,0 +1,123 @@
+#pragma once
+// Surface: a C² parametric surface g(s1, s2) in the world frame, with the closest-point
+// query that the belt zones (BeltZone), the surface contact and the "surface as an
+// obstacle" terms are built on. DESIGN.md §2.2; the math is in docs/geometry.md.
+//
+// Conventions shared by every surface:
+//  * The normal N is unit and points out of the surface (out of the solid for closed
+//    surfaces, along the pose's z axis for a plane patch). It is computed from the
+//    geometry itself (for an ellipsoid: the implicit gradient), never as
+//    ∂g/∂s1 × ∂g/∂s2, so it is well defined at the poles where that product vanishes.
+//  * The signed distance σ(p) is the Euclidean distance from p to the closest point of
+//    the surface, positive outside and negative inside. Where the closest point is an
+//    interior point of the surface, ∇σ(p) = N at that point. For bounded patches
+//    (Plane, Cylinder) the closest point of a point beyond the border lies on the
+//    border; there ∇σ = ±(p − x)/‖p − x‖ instead (Projection::gradient carries the
+//    right value in every case).
+//  * Where the closest point is not unique (the centre of a sphere, the medial axis of
+//    an ellipsoid, the axis of a cylinder) project() returns one of the valid closest
+//    points, always the same one for the same p; each surface documents which.
+//  * Parameters: a periodic parameter accepts any finite value; a non-periodic one must
+//    lie inside its bounds (paramBounds()). Anything else throws std::invalid_argument.
+//  * Poles: isPole(s1, s2) is true where the parametrization is singular (the tangents
+//    are linearly dependent, e.g. ∂g/∂s1 = 0 at the poles of an ellipsoid). The point
+//    and the normal are still correct there; only the tangents degenerate.
+//
+// Real-time contract: point, tangents, normal, project, signedDistance and
+// signedDistanceGradient allocate nothing (fixed-size Eigen only); they throw only on
+// invalid input. Surfaces are immutable after construction, so one instance may be
+// queried from several threads at once.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+
+namespace surfctl {
+
+/// ∂g/∂s1 and ∂g/∂s2 at a parameter point (world frame, not normalized).
+struct SurfaceTangents {
+  Eigen::Vector3d d_s1 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d_s2 = Eigen::Vector3d::Zero();
+};
+
+/// Result of Surface::project(p).
+struct Projection {
+  Eigen::Vector2d params = Eigen::Vector2d::Zero();  ///< (s1, s2) of the closest point
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< the closest point g(s1, s2)
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< unit outward normal N at the closest point
+  double signed_distance = 0.0;                      ///< σ(p): > 0 outside, < 0 inside
+  /// ∇σ(p). Equal to `normal` whenever the closest point is an interior point of the
+  /// surface (always, for closed surfaces); for a patch point on the border it is
+  /// sign(σ)·(p − point)/|σ|, the true gradient of σ there.
+  Eigen::Vector3d gradient = Eigen::Vector3d::UnitZ();
+};
+
+/// Domain of the parameters. A periodic parameter repeats with period max − min and
+/// accepts any finite value; a non-periodic one must lie in [min, max].
+struct ParamBounds {
+  double s1_min = 0.0, s1_max = 0.0, s2_min = 0.0, s2_max = 0.0;
+  bool s1_periodic = false, s2_periodic = false;
+};
+
+class Surface {
+ public:
+  virtual ~Surface() = default;
+
+  /// g(s1, s2). Throws std::invalid_argument for a NaN/inf or out-of-bounds parameter.
+  Eigen::Vector3d point(double s1, double s2) const;
+  /// ∂g/∂s1 and ∂g/∂s2 (zero-length ∂g/∂s1 at a pole).
+  SurfaceTangents tangents(double s1, double s2) const;
+  /// Unit outward normal at g(s1, s2), correct at the poles too.
+  Eigen::Vector3d normal(double s1, double s2) const;
+  /// True where the parametrization is singular (see the header comment).
+  bool isPole(double s1, double s2) const;
+
+  /// Closest point, signed distance and ∇σ. Throws std::invalid_argument naming "p"
+  /// when p has a NaN or infinite coordinate.
+  Projection project(const Eigen::Vector3d& p) const;
+  double signedDistance(const Eigen::Vector3d& p) const { return project(p).signed_distance; }
+  Eigen::Vector3d signedDistanceGradient(const Eigen::Vector3d& p) const { return project(p).gradient; }
+
+  /// The paper's ρ_m: the smallest principal radius of curvature over the surface
+  /// (+inf for a plane). Offsets along N by less than ρ_m stay regular (DESIGN.md §2.2).
+  virtual double minRadiusOfCurvature() const = 0;
+  virtual ParamBounds paramBounds() const = 0;
+  virtual std::unique_ptr<Surface> clone() const = 0;
+  virtual std::string typeName() const = 0;
+
+ protected:
+  Surface() = default;
+  Surface(const Surface&) = default;
+  Surface& operator=(const Surface&) = default;
+
+  // Implementations receive parameters and points already validated by the public
+  // wrappers above, so every surface checks its input the same way.
+  virtual Eigen::Vector3d pointAt(double s1, double s2) const = 0;
+  virtual SurfaceTangents tangentsAt(double s1, double s2) const = 0;
+  virtual Eigen::Vector3d normalAt(double s1, double s2) const = 0;
+  virtual bool poleAt(double s1, double s2) const;
+  virtual Projection projectPoint(const Eigen::Vector3d& p) const = 0;
+
+ private:
+  void checkParams(double s1, double s2) const;
+};
+
+namespace detail {
+// Input validation shared by the geometry classes. Each throws std::invalid_argument
+// with "<owner>: <field> = <value>, expected <what>"; none allocates unless it throws.
+void requireFinite(const char* owner, const char* field, double value);
+void requirePositive(const char* owner, const char* field, double value);     // finite, > 0
+void requireNonNegative(const char* owner, const char* field, double value);  // finite, >= 0
+void requireFinite(const char* owner, const char* field, const Eigen::Vector3d& v);
+void requirePositive(const char* owner, const char* field, const Eigen::Vector3d& v);
+/// Finite, orthonormal (max |RᵀR − I| ≤ 1e-9) and det R = +1 (± 1e-9).
+void requireRotation(const char* owner, const char* field, const Eigen::Matrix3d& R);
+/// Rotation part as requireRotation, translation finite, and (for a general
+/// Isometry3d built from a matrix) the last row (0, 0, 0, 1).
+void requirePose(const char* owner, const char* field, const Eigen::Isometry3d& pose);
+/// Wraps an angle into [−π, π) — the range every periodic angle parameter reports.
+double wrapAngle(double angle);
+}  // namespace detail
+
+}  // namespace surfctl
