@@ -1,0 +1,75 @@
+#pragma once
+// ClearanceQuery: every clearance of the scene at a configuration, with its gradient
+// with respect to q (DESIGN.md §2.3, §3 β_O). Pairs:
+//   body sphere × obstacle   every body sphere against every workspace obstacle;
+//   body sphere × surface    every body sphere not rigidly attached to the last joint
+//                            (the tool's own spheres touch the surface by design);
+//   tip × region             the tip sphere against every surface obstacle region;
+//   tip × obstacle           the tip sphere against every workspace obstacle.
+// Each clearance c is in metres (> 0 free, < 0 overlapping); ∇_q c = J_pᵀ ∇_p c with
+// J_p the Jacobian of the sphere's centre.
+//
+// Real-time contract: construct once; evaluate() allocates nothing. Pairs whose cheap
+// lower bound (for ellipsoids: from the homothetic ellipsoid through the point and the
+// bounding sphere) exceeds `cutoff` are not
+// refined: their value is that lower bound, exact(i) is false and their gradient is
+// zero — a navigation function with influence distance ≤ cutoff is unaffected, and the
+// minimum is exact whenever it is below the cutoff.
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "surfctl/robot_model.hpp"
+#include "surfctl/scene.hpp"
+
+namespace surfctl {
+
+class Ellipsoid;
+
+enum class ClearanceKind { BodyObstacle, BodySurface, TipRegion, TipObstacle };
+
+struct ClearancePair {
+  ClearanceKind kind = ClearanceKind::BodyObstacle;
+  int sphere = -1;  ///< body sphere index, or -1 for the tip sphere
+  int other = -1;   ///< obstacle or region index, -1 for the surface
+};
+
+class ClearanceQuery {
+ public:
+  /// Validates the scene against the model (throws std::invalid_argument).
+  ClearanceQuery(const RobotModel& model, const Scene& scene);
+
+  /// Evaluate every pair at the model's last updateKinematics(). Allocation-free.
+  void evaluate(const RobotModel& model, double cutoff = std::numeric_limits<double>::infinity());
+
+  int size() const { return static_cast<int>(pairs_.size()); }
+  const ClearancePair& pair(int i) const { return pairs_[static_cast<std::size_t>(i)]; }
+  double value(int i) const { return values_[i]; }
+  bool exact(int i) const { return exact_[static_cast<std::size_t>(i)] != 0; }
+  /// ∂c_i/∂q (dof entries; zero when !exact(i)).
+  Eigen::Ref<const Eigen::VectorXd> gradient(int i) const { return gradients_.col(i); }
+  /// Index of the smallest clearance (−1 when there are no pairs) and its value (+inf then).
+  int argmin() const { return argmin_; }
+  double minValue() const;
+  /// The smallest clearance among pairs of one kind (+inf when there are none).
+  double minValue(ClearanceKind kind) const;
+  /// Human-readable pair name, e.g. "link4/2/0 x obstacle 0" (allocates: for logs only).
+  std::string describe(int i) const;
+  const Scene& scene() const { return scene_; }
+
+ private:
+  void addGradient(const RobotModel& model, int i, int link, const Eigen::Vector3d& p, const Eigen::Vector3d& grad_p);
+
+  Scene scene_;
+  std::vector<ClearancePair> pairs_;
+  std::vector<std::string> sphere_names_;
+  Eigen::VectorXd values_;
+  std::vector<char> exact_;
+  Eigen::MatrixXd gradients_;
+  std::vector<Eigen::Vector3d> sphere_world_;
+  const Ellipsoid* surface_ellipsoid_ = nullptr;  // enables the cheap bound for the surface
+  int tool_link_ = 0;
+  int argmin_ = -1;
+};
+
+}  // namespace surfctl
