@@ -123,9 +123,13 @@ TEST(ClearanceQuery, CutoffKeepsTheMinimumExact) {
     cut.evaluate(model, 0.1);
     for (int i = 0; i < full.size(); ++i) {
       EXPECT_LE(cut.value(i), full.value(i) + 1e-12);  // a lower bound when not refined
-      if (full.value(i) < 0.1) EXPECT_DOUBLE_EQ(cut.value(i), full.value(i));
+      if (full.value(i) < 0.1) {
+        EXPECT_DOUBLE_EQ(cut.value(i), full.value(i));
+      }
     }
-    if (full.minValue() < 0.1) EXPECT_DOUBLE_EQ(cut.minValue(), full.minValue());
+    if (full.minValue() < 0.1) {
+      EXPECT_DOUBLE_EQ(cut.minValue(), full.minValue());
+    }
   }
 }
 

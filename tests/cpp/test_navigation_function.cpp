@@ -109,7 +109,9 @@ void checkGradients(const Case& c, int wanted) {
     worst = std::max(worst, err);
     EXPECT_LT(err, 1e-6) << "V=" << e.V << " grad=" << e.grad.transpose() << "\nfd=" << fd.transpose();
     EXPECT_LT(std::abs(fd_t - e.dV_dt), 1e-6 * std::max(std::abs(e.dV_dt), 1e-3)) << fd_t << " vs " << e.dV_dt;
-    if (c.mode == NavigationMode::B) EXPECT_LT(e.beta_belt, 1.0);
+    if (c.mode == NavigationMode::B) {
+      EXPECT_LT(e.beta_belt, 1.0);
+    }
     ++checked;
   }
   EXPECT_GE(checked, wanted) << "only " << checked << " valid configurations in " << attempts << " attempts";
