@@ -1,0 +1,34 @@
+// The paper's scenario end to end in C++, without Python: the 400 Hz backstepping
+// controller driving the ODE model of the PA10 onto the ellipsoid, pressing with 2 N,
+// holding the target and tracking a path. The same run as `surfctl run paper`.
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "surfctl/paper_scenario.hpp"
+
+int main(int argc, char** argv) {
+  const std::string urdf = argc > 1 ? argv[1] : std::string(SURFCTL_DATA_DIR) + "/pa10.urdf";
+  surfctl::PaperScenario s = surfctl::makePaperScenario(urdf);
+  surfctl::Simulation sim(s.model, s.scene, s.belt, s.plan, s.params, s.options, s.q0);
+
+  const auto start = std::chrono::steady_clock::now();
+  sim.run();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const surfctl::SimulationLog& log = sim.log();
+  const int last = log.size - 1;
+  double max_ratio = 0.0, min_clearance = 1e9;
+  for (int k = 0; k < log.size; ++k) {
+    max_ratio = std::max(max_ratio, log.max_velocity_ratio[k]);
+    min_clearance = std::min(min_clearance, log.min_clearance[k]);
+  }
+  std::printf("%s after %d steps (%.2f s simulated, %.2f s wall, %.0fx real time)\n",
+              sim.stopped() ? ("stopped: " + sim.stopReason()).c_str() : "finished", log.size, sim.time(), wall,
+              sim.time() / wall);
+  std::printf("mode A -> B at step %d, first contact at step %d\n", sim.modeSwitchStep(), sim.contactStep());
+  std::printf("max |qd_i|/u_max_i = %.4f, min clearance = %.4f m\n", max_ratio, min_clearance);
+  std::printf("final tool error %.2e m, normal force %.4f N (F_d = %.1f N)\n",
+              (log.tool.col(last) - log.target.col(last)).norm(), log.normal_force[last], s.desired_force);
+  return sim.stopped() ? 1 : 0;
+}
