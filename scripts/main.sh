@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The main job: set everything up, then run it. Idempotent.
+# The main job: set everything up, then run the paper's scenario (ODE plant, 400 Hz
+# backstepping controller) and write its figures, log and summary to results/paper/.
+# Idempotent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-system-deps.sh
 bash scripts/setup-python.sh
-.venv/bin/surfctl model pa10
+MPLBACKEND=Agg .venv/bin/surfctl run paper --out results/paper
+echo "figures, summary.json and log.npz are in $PWD/results/paper/"

@@ -7,4 +7,8 @@
 namespace surfctl::python {
 void bind_robot_model(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
+void bind_control(pybind11::module_& m);
+void bind_plants(pybind11::module_& m);
+void bind_simulation(pybind11::module_& m);
+void bind_reference(pybind11::module_& m);
 }  // namespace surfctl::python

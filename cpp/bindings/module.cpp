@@ -7,4 +7,8 @@ PYBIND11_MODULE(_core, m) {
 #endif
   surfctl::python::bind_robot_model(m);
   surfctl::python::bind_geometry(m);
+  surfctl::python::bind_control(m);
+  surfctl::python::bind_plants(m);
+  surfctl::python::bind_simulation(m);
+  surfctl::python::bind_reference(m);
 }

@@ -1,11 +1,19 @@
 """The ``surfctl`` command line.
 
     surfctl model [pa10 | URDF BASE TOOL]   print a robot model summary
+    surfctl run SCENARIO --out DIR          run a scenario ("paper" or a TOML file): summary.json,
+                                            log.npz, log.csv and the figures in DIR, the claims table
+    surfctl check SCENARIO                  validate a scenario and print what it resolves to
+
+Exit codes: 0 when the command completed (a run whose claims fail still exits 0: the
+table says which failed), 2 on a usage or scenario error (the message names the field).
 """
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -27,6 +35,71 @@ def _model_summary(model: RobotModel) -> str:
     return "\n".join(lines)
 
 
+def _add_overrides(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--plant", choices=["ode", "double_integrator", "kinematic"], help="override plant.type")
+    p.add_argument("--controller", choices=["dynamic", "kinematic"], help="override controller.type")
+    p.add_argument("--nav-form", choices=["rk", "paper"], help="override controller.nav_form")
+    p.add_argument("--cross-term", choices=["standard", "paper"], help="override controller.cross_term")
+    p.add_argument("--max-duration", type=float, default=None, metavar="SECONDS",
+                   help="override simulation.max_duration (cap on the simulated time)")
+
+
+def _load(args):
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    return scenario.with_overrides(plant=args.plant, controller=args.controller, nav_form=args.nav_form,
+                                   cross_term=args.cross_term, max_duration=args.max_duration)
+
+
+def _check(args) -> int:
+    from .simulation import Simulation
+
+    scenario = _load(args)
+    sim = Simulation(scenario)
+    print(sim.describe_setup())
+    print("scenario OK")
+    return 0
+
+
+def _run(args) -> int:
+    from .plots import plot_all
+    from .simulation import Simulation, _jsonable
+    from .summary import format_summary, summarize
+
+    scenario = _load(args)
+    out = Path(args.out) if args.out else Path(f"surfctl-{scenario.name}")
+    print(f"scenario {scenario.name!r}: plant {scenario.plant.type}, controller {scenario.controller.type} "
+          f"(nav_form {scenario.controller.nav_form}, cross_term {scenario.controller.cross_term})", flush=True)
+    sim = Simulation(scenario)
+    print(f"set-up {sim.setup_time:.2f} s (start and target IK, path lifting); running up to {sim.capacity} steps",
+          flush=True)
+    log = sim.run(progress=not args.no_progress)
+    state = "finished" if sim.finished else ("stopped: " + sim.stop_reason if sim.stopped else "ended")
+    print(f"run {state} after {len(log)} steps ({len(log) * scenario.plant.period:.2f} s simulated, "
+          f"{sim.wall_time:.2f} s wall)")
+    fatal = [e for e in sim.events if e["fatal"]]
+    for e in fatal:
+        print(f"  fatal event at step {e['step']}: {e['type']} {e['description']} (value {e['value']:.4g})")
+    out.mkdir(parents=True, exist_ok=True)
+    summary = summarize(log, scenario)
+    (out / "summary.json").write_text(json.dumps(_jsonable(summary), indent=2) + "\n", encoding="utf-8")
+    (out / "scenario.json").write_text(json.dumps(_jsonable(scenario.to_dict()), indent=2) + "\n",
+                                       encoding="utf-8")
+    (out / "events.json").write_text(json.dumps(_jsonable(sim.events), indent=2) + "\n", encoding="utf-8")
+    log.to_npz(out / "log.npz")  # deterministic: no wall-clock fields
+    np.savez(out / "timing.npz", controller_us=log.controller_us, wall_time=np.array(sim.wall_time))
+    log.to_csv(out / "log.csv")
+    print()
+    print(format_summary(summary))
+    print()
+    print(f"wrote {out / 'summary.json'}, {out / 'log.npz'}, {out / 'log.csv'}, timing.npz, events.json, scenario.json")
+    if not args.no_plots:
+        files = plot_all(log, out, sim=sim)
+        print(f"figures ({len(files)}) in {out}/: " + ", ".join(Path(p).name for p in files.values()))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="surfctl", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -34,6 +107,15 @@ def main(argv: list[str] | None = None) -> int:
     p_model = sub.add_parser("model", help="print a robot model summary")
     p_model.add_argument("robot", nargs="*", default=["pa10"],
                          help="'pa10' (default) or: URDF_PATH BASE_LINK TOOL_LINK")
+    p_run = sub.add_parser("run", help="run a scenario and write the log, summary and figures")
+    p_run.add_argument("scenario", help="'paper' or a scenario TOML file")
+    p_run.add_argument("--out", default=None, help="output directory (default: ./surfctl-<scenario name>)")
+    _add_overrides(p_run)
+    p_run.add_argument("--no-plots", action="store_true", help="skip the figures")
+    p_run.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p_check = sub.add_parser("check", help="validate a scenario and print what it resolves to")
+    p_check.add_argument("scenario", help="'paper' or a scenario TOML file")
+    _add_overrides(p_check)
     args = parser.parse_args(argv)
 
     try:
@@ -45,6 +127,10 @@ def main(argv: list[str] | None = None) -> int:
             else:
                 parser.error("model: give 'pa10' or URDF_PATH BASE_LINK TOOL_LINK")
             print(_model_summary(model))
+        elif args.command == "check":
+            return _check(args)
+        elif args.command == "run":
+            return _run(args)
     except (ValueError, FileNotFoundError) as exc:
         print(f"surfctl: error: {exc}", file=sys.stderr)
         return 2

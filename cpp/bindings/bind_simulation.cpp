@@ -1,0 +1,215 @@
+// Simulation: the 400 Hz loop (C++) with its options, events and log.
+//
+// The log comes out as numpy arrays WITHOUT copying: Simulation.log_array(name) is a
+// read-only view of the first log.size columns of the C++ buffer, whose base is the
+// Simulation itself (the buffer lives as long as any view of it). Eigen matrices are
+// column-major dof × capacity, so a matrix field is seen as shape (size, dof) with
+// strides (dof·8, 8): one row per step. The buffers are allocated once at construction
+// and never move, so a view taken early stays valid (it just does not grow: take a new
+// view after stepping).
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+#include <sstream>
+#include <typeinfo>
+
+#include "array_checks.hpp"
+#include "bindings.hpp"
+#include "surfctl/simulation.hpp"
+
+namespace surfctl::python {
+
+namespace {
+
+const char* const kLogFields[] = {
+    "time",          "phase",         "mode",     "status",  "min_clearance_pair", "saturated_mask",
+    "q",             "qd",            "q_d",      "qd_d",    "tau",                "tool",
+    "target",        "force",         "h",        "penetration", "normal_force",   "phi",
+    "V",             "xi_norm",       "min_clearance",       "min_obstacle_clearance",
+    "min_region_clearance",           "min_surface_clearance", "min_joint_limit_margin",
+    "max_velocity_ratio",             "controller_us",
+};
+
+py::array readOnly(py::array a) {
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+template <typename Scalar>
+py::array vectorView(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& v, int size, const py::handle& owner) {
+  return readOnly(py::array(py::dtype::of<Scalar>(), {static_cast<py::ssize_t>(size)},
+                            {static_cast<py::ssize_t>(sizeof(Scalar))}, v.data(), owner));
+}
+
+py::array matrixView(const Eigen::MatrixXd& m, int size, const py::handle& owner) {
+  const auto rows = static_cast<py::ssize_t>(m.rows());
+  return readOnly(py::array(py::dtype::of<double>(), {static_cast<py::ssize_t>(size), rows},
+                            {static_cast<py::ssize_t>(rows * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
+                            m.data(), owner));
+}
+
+py::array logArray(const py::object& self_obj, const std::string& name) {
+  const Simulation& sim = self_obj.cast<const Simulation&>();
+  const SimulationLog& L = sim.log();
+  const int n = L.size;
+  const py::handle owner = self_obj;
+  // Integer fields.
+  if (name == "phase") return vectorView(L.phase, n, owner);
+  if (name == "mode") return vectorView(L.mode, n, owner);
+  if (name == "status") return vectorView(L.status, n, owner);
+  if (name == "min_clearance_pair") return vectorView(L.min_clearance_pair, n, owner);
+  if (name == "saturated_mask") return vectorView(L.saturated_mask, n, owner);
+  // Matrices (size × rows).
+  if (name == "q") return matrixView(L.q, n, owner);
+  if (name == "qd") return matrixView(L.qd, n, owner);
+  if (name == "q_d") return matrixView(L.q_d, n, owner);
+  if (name == "qd_d") return matrixView(L.qd_d, n, owner);
+  if (name == "tau") return matrixView(L.tau, n, owner);
+  if (name == "tool") return matrixView(L.tool, n, owner);
+  if (name == "target") return matrixView(L.target, n, owner);
+  if (name == "force") return matrixView(L.force, n, owner);
+  // Scalars per step.
+  if (name == "time") return vectorView(L.time, n, owner);
+  if (name == "h") return vectorView(L.h, n, owner);
+  if (name == "penetration") return vectorView(L.penetration, n, owner);
+  if (name == "normal_force") return vectorView(L.normal_force, n, owner);
+  if (name == "phi") return vectorView(L.phi, n, owner);
+  if (name == "V") return vectorView(L.V, n, owner);
+  if (name == "xi_norm") return vectorView(L.xi_norm, n, owner);
+  if (name == "min_clearance") return vectorView(L.min_clearance, n, owner);
+  if (name == "min_obstacle_clearance") return vectorView(L.min_obstacle_clearance, n, owner);
+  if (name == "min_region_clearance") return vectorView(L.min_region_clearance, n, owner);
+  if (name == "min_surface_clearance") return vectorView(L.min_surface_clearance, n, owner);
+  if (name == "min_joint_limit_margin") return vectorView(L.min_joint_limit_margin, n, owner);
+  if (name == "max_velocity_ratio") return vectorView(L.max_velocity_ratio, n, owner);
+  if (name == "controller_us") return vectorView(L.controller_us, n, owner);
+  std::string allowed;
+  for (const char* f : kLogFields) allowed += std::string(allowed.empty() ? "" : ", ") + f;
+  throw py::key_error("Simulation.log_array: no log field '" + name + "'; fields: " + allowed);
+}
+
+py::object optionalStep(int step) { return step < 0 ? py::object(py::none()) : py::object(py::int_(step)); }
+
+}  // namespace
+
+void bind_simulation(py::module_& m) {
+  py::enum_<PlantKind>(m, "PlantKind")
+      .value("ODE", PlantKind::Ode)
+      .value("DOUBLE_INTEGRATOR", PlantKind::DoubleIntegrator)
+      .value("KINEMATIC", PlantKind::Kinematic);
+  py::enum_<ControllerKind>(m, "ControllerKind")
+      .value("DYNAMIC", ControllerKind::Dynamic)
+      .value("KINEMATIC", ControllerKind::Kinematic);
+
+  // OdePlantOptions is bound by bind_plants.cpp, which module.cpp calls first.
+
+  py::class_<SimulationOptions>(m, "SimulationOptions",
+                                "plant (ODE / DOUBLE_INTEGRATOR / KINEMATIC), controller (DYNAMIC / KINEMATIC), ODE "
+                                "options (ode.period is the control period for every plant), stop_on_collision, "
+                                "max_steps (0 = enough for the task)")
+      .def(py::init([](PlantKind plant, ControllerKind controller, const py::object& ode, bool stop_on_collision,
+                       int max_steps) {
+             SimulationOptions o;
+             o.plant = plant;
+             o.controller = controller;
+             if (!ode.is_none()) o.ode = ode.cast<OdePlantOptions>();
+             o.stop_on_collision = stop_on_collision;
+             o.max_steps = max_steps;
+             return o;
+           }),
+           py::arg("plant") = PlantKind::Ode, py::arg("controller") = ControllerKind::Dynamic,
+           py::arg("ode") = py::none(), py::arg("stop_on_collision") = true, py::arg("max_steps") = 0)
+      .def_readwrite("plant", &SimulationOptions::plant)
+      .def_readwrite("controller", &SimulationOptions::controller)
+      .def_readwrite("ode", &SimulationOptions::ode)
+      .def_readwrite("stop_on_collision", &SimulationOptions::stop_on_collision)
+      .def_readwrite("max_steps", &SimulationOptions::max_steps)
+      .def("validate", &SimulationOptions::validate);
+
+  py::enum_<SimEventType>(m, "SimEventType")
+      .value("PHASE_CHANGE", SimEventType::PhaseChange)
+      .value("MODE_TO_B", SimEventType::ModeToB)
+      .value("MODE_TO_A", SimEventType::ModeToA)
+      .value("FIRST_CONTACT", SimEventType::FirstContact)
+      .value("COLLISION", SimEventType::Collision)
+      .value("VELOCITY_LIMIT", SimEventType::VelocityLimit)
+      .value("JOINT_LIMIT", SimEventType::JointLimit)
+      .value("CLEARANCE_VIOLATION", SimEventType::ClearanceViolation)
+      .value("CONTROLLER_FAULT", SimEventType::ControllerFault)
+      .value("APPROACH_TIMEOUT", SimEventType::ApproachTimeout)
+      .value("NON_FINITE", SimEventType::NonFinite)
+      .def_property_readonly("label", [](SimEventType t) { return std::string(toString(t)); });
+
+  py::class_<SimEvent>(m, "SimEvent", "One event of a run: type, step, index (joint/pair/phase...), value, fatal")
+      .def_readonly("type", &SimEvent::type)
+      .def_property_readonly("name", [](const SimEvent& e) { return std::string(toString(e.type)); },
+                             "the type's label, e.g. 'first_contact'")
+      .def_readonly("step", &SimEvent::step)
+      .def_readonly("index", &SimEvent::index)
+      .def_readonly("value", &SimEvent::value)
+      .def_readonly("fatal", &SimEvent::fatal)
+      .def("__repr__", [](const SimEvent& e) {
+        std::ostringstream o;
+        o << "<SimEvent " << toString(e.type) << " step=" << e.step << " index=" << e.index << " value=" << e.value
+          << (e.fatal ? " fatal" : "") << ">";
+        return o.str();
+      });
+
+  py::class_<Simulation>(m, "Simulation",
+                         "The 400 Hz loop: sense -> control -> hold -> plant sub-steps -> log. Every buffer is "
+                         "allocated at construction; log_array(name) views the log without copying.")
+      .def(py::init([](const RobotModel& model, const Scene& scene, const BeltZone& belt, const TaskPlan& plan,
+                       const DynamicControllerParams& params, const SimulationOptions& options, const py::object& q0) {
+             return new Simulation(model, scene, belt, plan, params, options, vectorArg(q0, model.dof(), "q0"));
+           }),
+           py::arg("model"), py::arg("scene"), py::arg("belt"), py::arg("plan"), py::arg("params"),
+           py::arg("options"), py::arg("q0"))
+      .def("step", &Simulation::step, "one control period; False once the run is over (finished or stopped)")
+      .def(
+          "run",
+          [](Simulation& self, const py::object& progress) {
+            const bool has_progress = !progress.is_none();
+            py::function fn;
+            if (has_progress) fn = progress.cast<py::function>();
+            // The callback runs every 400 steps; it also lets Ctrl-C interrupt the loop.
+            self.run([&](int step, int capacity) {
+              if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+              if (has_progress) fn(step, capacity);
+            });
+          },
+          py::arg("progress") = py::none(), "step until the end; progress(step, capacity) every 400 steps")
+      .def_property_readonly("finished", &Simulation::finished)
+      .def_property_readonly("stopped", &Simulation::stopped)
+      .def_property_readonly("stop_reason", &Simulation::stopReason)
+      .def_property_readonly("time", &Simulation::time, "s")
+      .def_property_readonly("events", &Simulation::events, "list of SimEvent (a copy)")
+      .def_property_readonly("dropped_events", &Simulation::droppedEvents)
+      .def_property_readonly("contact_step", [](const Simulation& s) { return optionalStep(s.contactStep()); },
+                             "step of the first contact, or None")
+      .def_property_readonly("mode_switch_step", [](const Simulation& s) { return optionalStep(s.modeSwitchStep()); },
+                             "step of the first switch to mode B, or None")
+      .def("clearance_pair_name",
+           [](const Simulation& s, int i) {
+             if (i < 0 || i >= s.clearancePairCount()) {
+               throw py::index_error("clearance pair " + std::to_string(i) + " out of range [0, " +
+                                     std::to_string(s.clearancePairCount()) + ")");
+             }
+             return s.clearancePairName(i);
+           },
+           py::arg("i"))
+      .def_property_readonly("clearance_pair_count", &Simulation::clearancePairCount)
+      .def_property_readonly("options", [](const Simulation& s) { return s.options(); })
+      .def_property_readonly("log_size", [](const Simulation& s) { return s.log().size; })
+      .def_property_readonly("log_capacity", [](const Simulation& s) { return s.log().capacity; })
+      .def_property_readonly_static("log_fields",
+                                    [](const py::object&) {
+                                      std::vector<std::string> names(std::begin(kLogFields), std::end(kLogFields));
+                                      return names;
+                                    })
+      .def("log_array", &logArray, py::arg("name"),
+           "read-only numpy view of the log field (no copy): (size,) or (size, n); the Simulation is its base");
+}
+
+}  // namespace surfctl::python

@@ -1,0 +1,175 @@
+"""The summary of a run against the paper's claims (issue "The 400 Hz backstepping controller ...").
+
+    summary = summarize(log, scenario)     # a dict, SI units
+    print(format_summary(summary))         # the claims table
+
+Keys (exactly): max_joint_velocity_ratio, min_joint_limit_margin, min_obstacle_clearance,
+min_region_clearance, collisions, contact_step, stabilize_final_position_error,
+stabilize_force_mean, stabilize_force_error_rms, track_error_initial,
+track_error_max_second_half, track_force_mean, track_force_error_rms, sim_time, wall_time,
+realtime_factor, controller_step_us_median, passed, claims.
+
+A phase that the run did not complete (stopped early or cut by max_duration) gives None
+for its values and failed claims; summarize never raises on a short log.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from .scenario import Scenario
+
+__all__ = ["summarize", "format_summary", "SUMMARY_KEYS"]
+
+SUMMARY_KEYS = (
+    "max_joint_velocity_ratio", "min_joint_limit_margin", "min_obstacle_clearance", "min_region_clearance",
+    "collisions", "contact_step", "stabilize_final_position_error", "stabilize_force_mean",
+    "stabilize_force_error_rms", "track_error_initial", "track_error_max_second_half", "track_force_mean",
+    "track_force_error_rms", "sim_time", "wall_time", "realtime_factor", "controller_step_us_median", "passed",
+    "claims",
+)
+
+_STABILIZE, _TRACK, _DONE = 1, 2, 3
+#: PlantEventType.LinkLinkCollision: overlapping covering spheres of nearby links (self
+#: contact), reported by the simulation once and not fatal; not a collision with the world.
+_LINK_LINK = 3
+#: The window of the stabilization force statistics: its last second.
+STABILIZE_FORCE_WINDOW = 1.0
+
+
+def _f(x) -> Optional[float]:
+    """A plain float, or None for a missing value. ±inf stays (JSON writers map it to null)."""
+    if x is None:
+        return None
+    v = float(x)
+    return None if math.isnan(v) else v
+
+
+def _finite_min(a: np.ndarray) -> Optional[float]:
+    return _f(np.min(a)) if a.size else None
+
+
+def _phase_completed(phase: np.ndarray, which: int) -> bool:
+    """A phase counts as complete when a later phase was logged after it."""
+    idx = np.flatnonzero(phase == which)
+    if idx.size == 0:
+        return False
+    return bool(np.any(phase[idx[-1] + 1:] > which))
+
+
+def summarize(log, scenario: Scenario) -> Dict[str, Any]:
+    """Summary of a run (a Log from Simulation.log or Log.from_npz) against the paper's claims."""
+    meta = log.meta
+    F_d = float(scenario.task.desired_force)
+    period = float(meta.get("period", scenario.plant.period))
+    n = len(log)
+    phase = np.asarray(log.phase)
+    t = np.asarray(log.time)
+    out: Dict[str, Any] = {k: None for k in SUMMARY_KEYS}
+
+    # ---- limits and clearances over the whole run
+    if n:
+        qd = np.asarray(log.qd)
+        u_max = np.asarray(meta.get("velocity_limits"), dtype=float) if meta.get("velocity_limits") else None
+        if u_max is not None and u_max.size == qd.shape[1]:
+            out["max_joint_velocity_ratio"] = _f(np.max(np.abs(qd) / u_max[None, :]))
+        else:
+            out["max_joint_velocity_ratio"] = _f(np.max(log.max_velocity_ratio))
+        out["min_joint_limit_margin"] = _finite_min(np.asarray(log.min_joint_limit_margin))
+        out["min_obstacle_clearance"] = _finite_min(np.asarray(log.min_obstacle_clearance))
+        out["min_region_clearance"] = _finite_min(np.asarray(log.min_region_clearance))
+    events = meta.get("events", []) or []
+    out["collisions"] = int(sum(1 for e in events if e.get("type") == "collision" and e.get("index") != _LINK_LINK))
+    cs = meta.get("contact_step")
+    out["contact_step"] = None if cs is None or cs < 0 else int(cs)
+
+    tool = np.asarray(log.tool).reshape(n, 3) if n else np.zeros((0, 3))
+    target = np.asarray(log.target).reshape(n, 3) if n else np.zeros((0, 3))
+    normal_force = np.asarray(log.normal_force)
+
+    # ---- stabilization: position error at its end, force over its last second
+    if _phase_completed(phase, _STABILIZE):
+        idx = np.flatnonzero(phase == _STABILIZE)
+        last = idx[-1]
+        out["stabilize_final_position_error"] = _f(np.linalg.norm(tool[last] - target[last]))
+        window = idx[t[idx] >= t[last] - STABILIZE_FORCE_WINDOW + 0.5 * period]
+        f = normal_force[window]
+        out["stabilize_force_mean"] = _f(np.mean(f))
+        out["stabilize_force_error_rms"] = _f(np.sqrt(np.mean((f - F_d) ** 2)))
+
+    # ---- tracking: tool vs the reference's tool point
+    if _phase_completed(phase, _TRACK):
+        idx = np.flatnonzero(phase == _TRACK)
+        err = np.linalg.norm(tool[idx] - target[idx], axis=1)
+        out["track_error_initial"] = _f(err[0])
+        t_track = t[idx]
+        half = t_track >= t_track[0] + 0.5 * (t_track[-1] - t_track[0])
+        out["track_error_max_second_half"] = _f(np.max(err[half]))
+        f = normal_force[idx]
+        out["track_force_mean"] = _f(np.mean(f))
+        out["track_force_error_rms"] = _f(np.sqrt(np.mean((f - F_d) ** 2)))
+
+    # ---- timing
+    sim_time = n * period
+    wall = float(meta.get("wall_time", 0.0) or 0.0)
+    out["sim_time"] = _f(sim_time)
+    out["wall_time"] = _f(wall)
+    out["realtime_factor"] = _f(sim_time / wall) if wall > 0 else None
+    out["controller_step_us_median"] = _f(np.median(log.controller_us)) if n else None
+
+    # ---- the paper's claims
+    def claim(name: str, threshold: str, value, ok) -> Dict[str, Any]:
+        return {"name": name, "threshold": threshold, "value": value, "passed": bool(value is not None and ok(value))}
+
+    claims: List[Dict[str, Any]] = [
+        claim("max_joint_velocity_ratio", "<= 1.0", out["max_joint_velocity_ratio"], lambda v: v <= 1.0),
+        claim("min_joint_limit_margin", "> 0 rad", out["min_joint_limit_margin"], lambda v: v > 0.0),
+        claim("min_obstacle_clearance", "> 0 m", out["min_obstacle_clearance"], lambda v: v > 0.0),
+        claim("min_region_clearance", "> 0 m", out["min_region_clearance"], lambda v: v > 0.0),
+        claim("collisions", "= 0", out["collisions"] if n else None, lambda v: v == 0),
+        claim("contact_step", "present", out["contact_step"], lambda v: v >= 0),
+        claim("stabilize_final_position_error", "<= 0.002 m", out["stabilize_final_position_error"],
+              lambda v: v <= 0.002),
+        claim("stabilize_force_mean", f"{F_d:g} N +- 5 %", out["stabilize_force_mean"],
+              lambda v: abs(v - F_d) <= 0.05 * F_d),
+        claim("track_error_max_second_half", "<= 0.01 m", out["track_error_max_second_half"], lambda v: v <= 0.01),
+        claim("track_force_mean", f"{F_d:g} N +- 10 %", out["track_force_mean"],
+              lambda v: abs(v - F_d) <= 0.10 * F_d),
+    ]
+    out["claims"] = claims
+    out["passed"] = all(c["passed"] for c in claims)
+    return out
+
+
+def _fmt_value(v) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, bool):
+        return str(v)
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isinf(v):
+            return "inf"
+        return f"{v:.6g}"
+    return str(v)
+
+
+def format_summary(summary: Dict[str, Any]) -> str:
+    """The claims as a table (claim, threshold, value, PASS/FAIL), then the other numbers."""
+    rows = [("claim", "threshold", "value", "")]
+    for c in summary["claims"]:
+        rows.append((c["name"], c["threshold"], _fmt_value(c["value"]), "PASS" if c["passed"] else "FAIL"))
+    w = [max(len(r[i]) for r in rows) for i in range(4)]
+    lines = ["  ".join(r[i].ljust(w[i]) for i in range(4)).rstrip() for r in rows]
+    lines.insert(1, "  ".join("-" * w[i] for i in range(4)))
+    passed = sum(c["passed"] for c in summary["claims"])
+    lines.append(f"{passed}/{len(summary['claims'])} claims met: {'PASSED' if summary['passed'] else 'NOT PASSED'}")
+    lines.append("")
+    units = {"stabilize_force_error_rms": "N", "track_error_initial": "m", "track_force_error_rms": "N",
+             "sim_time": "s", "wall_time": "s", "realtime_factor": "x", "controller_step_us_median": "us"}
+    for key, unit in units.items():
+        lines.append(f"{key:<28}{_fmt_value(summary.get(key)):>12} {unit}")
+    return "\n".join(lines)

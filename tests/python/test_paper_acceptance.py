@@ -1,0 +1,50 @@
+"""Acceptance on the paper's scenario (python/surfctl/data/paper.toml): the ODE plant, the
+dynamic controller, the whole run — against the paper's claims — and its determinism
+across processes."""
+import subprocess
+import sys
+
+import pytest
+
+import surfctl
+
+
+@pytest.fixture(scope="module")
+def paper_run():
+    scenario = surfctl.load_scenario("paper")
+    sim = surfctl.Simulation(scenario)
+    sim.run(progress=False)
+    return scenario, sim, sim.log
+
+
+def test_paper_scenario_meets_every_claim(paper_run):
+    scenario, sim, log = paper_run
+    summary = surfctl.summarize(log, scenario)
+    for claim in summary["claims"]:
+        print(f"{claim['name']:<32} {claim['threshold']:<14} {claim['value']!s:<24} "
+              f"{'PASS' if claim['passed'] else 'FAIL'}")
+    failed = [c["name"] for c in summary["claims"] if not c["passed"]]
+    assert summary["passed"], f"claims not met: {failed}"
+    # The acceptance list of the issue, spelled out.
+    assert summary["max_joint_velocity_ratio"] <= 1.0
+    assert summary["min_joint_limit_margin"] > 0
+    assert summary["min_obstacle_clearance"] > 0
+    assert summary["min_region_clearance"] > 0
+    assert summary["collisions"] == 0
+    assert summary["contact_step"] is not None
+    assert summary["stabilize_final_position_error"] <= 2e-3
+    assert summary["stabilize_force_mean"] == pytest.approx(2.0, rel=0.05)
+    assert summary["track_error_max_second_half"] <= 1e-2
+    assert summary["track_force_mean"] == pytest.approx(2.0, rel=0.10)
+    print(f"realtime factor {summary['realtime_factor']:.1f}x, controller step median "
+          f"{summary['controller_step_us_median']:.1f} us")
+
+
+def test_log_npz_is_bit_identical_across_processes(tmp_path):
+    outputs = []
+    for run in ("a", "b"):
+        out = tmp_path / run
+        subprocess.run([sys.executable, "-m", "surfctl", "run", "paper", "--out", str(out), "--no-plots"],
+                       check=True, capture_output=True, text=True)
+        outputs.append((out / "log.npz").read_bytes())
+    assert outputs[0] == outputs[1]

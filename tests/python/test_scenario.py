@@ -1,0 +1,211 @@
+"""Scenario files: the shipped paper scenario loads, and every validation error names its
+field (dotted path), the value and what was expected."""
+import copy
+import math
+import sys
+
+import pytest
+
+import surfctl
+from surfctl.scenario import ScenarioError, load_scenario, parse_scenario, scenario_from_dict
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+
+@pytest.fixture(scope="module")
+def paper_dict():
+    with open(surfctl.data_path("paper.toml"), "rb") as fh:
+        return tomllib.load(fh)
+
+
+def load_modified(base, edit):
+    data = copy.deepcopy(base)
+    edit(data)
+    return scenario_from_dict(data, source="test.toml")
+
+
+def expect_error(base, edit, field, *fragments):
+    with pytest.raises(ScenarioError) as info:
+        load_modified(base, edit)
+    err = info.value
+    assert isinstance(err, ValueError)
+    assert err.field == field, str(err)
+    message = str(err)
+    assert field in message
+    for fragment in fragments:
+        assert fragment in message, message
+    return message
+
+
+def test_paper_scenario_loads():
+    s = load_scenario("paper")
+    assert s.name == "paper"
+    assert s.robot.base_position == (0.0, -0.8, -0.5)
+    assert s.robot.tool_offset == (0.0, 0.0, 0.10)
+    assert s.surface.type == "ellipsoid" and s.surface.semi_axes == (0.75, 0.25, 0.35)
+    assert s.surface.stiffness == 100.0
+    assert math.isclose(s.eps_d, 0.02)
+    assert [o.center for o in s.obstacles] == [(-0.3, -0.4, 0.1), (0.35, -0.3, -0.5)]
+    assert len(s.regions) == 3 and all(r.radius == 0.12 for r in s.regions)
+    assert s.task.start_tool_position == (-0.61, -0.39, -0.13)
+    assert s.task.target == (0.49, -0.16, 0.13)
+    assert s.task.desired_force == 2.0 and s.task.delta == 0.03
+    assert s.task.path.type == "ellipse" and s.task.path.start_at_target
+    assert s.controller.type == "dynamic" and s.plant.type == "ode"
+    # Gains stay at the C++ defaults unless the file sets them.
+    assert s.controller.k1 is None and s.controller.pi2 is None
+
+
+def test_unknown_name_and_missing_file(tmp_path):
+    with pytest.raises(ScenarioError, match="no scenario named"):
+        load_scenario("no_such_scenario")
+    with pytest.raises(ScenarioError, match="does not exist"):
+        load_scenario(tmp_path / "missing.toml")
+
+
+def test_missing_required_fields(paper_dict):
+    expect_error(paper_dict, lambda d: d.pop("task"), "task", "missing")
+    expect_error(paper_dict, lambda d: d["task"].pop("desired_force"), "task.desired_force", "missing")
+    expect_error(paper_dict, lambda d: d["task"].pop("target"), "task.target", "missing")
+    expect_error(paper_dict, lambda d: d["surface"].pop("semi_axes"), "surface.semi_axes", "missing")
+    expect_error(paper_dict, lambda d: d["surface"].pop("type"), "surface.type", "missing")
+    expect_error(paper_dict, lambda d: d["obstacles"][1].pop("center"), "obstacles[1].center", "missing")
+    expect_error(paper_dict, lambda d: d["task"].pop("start_tool_position"), "task.start_tool_position",
+                 "start_joints")
+
+
+def test_unknown_keys_list_the_allowed_ones(paper_dict):
+    msg = expect_error(paper_dict, lambda d: d["task"].update(desired_forces=2.0), "task.desired_forces",
+                       "unknown key", "desired_force", "delta")
+    assert "approach_timeout" in msg
+    expect_error(paper_dict, lambda d: d.update(extra={}), "extra", "unknown key", "robot")
+    expect_error(paper_dict, lambda d: d["controller"].update(gain=1.0), "controller.gain", "unknown key", "k1")
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(center=[0, 0]), "task.path.center", "unknown key",
+                 "radii_s1s2")
+    expect_error(paper_dict, lambda d: d["regions"][0].update(size=1.0), "regions[0].size", "unknown key", "radius")
+    # Keys of another surface type are unknown for this one.
+    expect_error(paper_dict, lambda d: d["surface"].update(half_length=1.0), "surface.half_length", "unknown key")
+
+
+def test_wrong_types(paper_dict):
+    expect_error(paper_dict, lambda d: d["task"].update(desired_force="2 N"), "task.desired_force", "'2 N'",
+                 "expected a number")
+    expect_error(paper_dict, lambda d: d["task"].update(desired_force=True), "task.desired_force", "expected a number")
+    expect_error(paper_dict, lambda d: d["task"].update(target=[0.49, -0.16]), "task.target", "expected an array of 3")
+    expect_error(paper_dict, lambda d: d["task"].update(target=0.49), "task.target", "expected an array")
+    expect_error(paper_dict, lambda d: d["task"].update(target=[0.49, "a", 0.1]), "task.target[1]", "expected a number")
+    expect_error(paper_dict, lambda d: d["plant"].update(substeps=2.5), "plant.substeps", "expected an integer")
+    expect_error(paper_dict, lambda d: d["plant"].update(quick_step=1), "plant.quick_step", "true or false")
+    expect_error(paper_dict, lambda d: d["plant"].update(type="mujoco"), "plant.type", "'mujoco'", '"ode"')
+    expect_error(paper_dict, lambda d: d["controller"].update(nav_form="RK"), "controller.nav_form", '"rk"', '"paper"')
+    expect_error(paper_dict, lambda d: d["controller"].update(cross_term=1), "controller.cross_term", '"standard"')
+    expect_error(paper_dict, lambda d: d["surface"].update(type="torus"), "surface.type", "'torus'", '"ellipsoid"')
+    expect_error(paper_dict, lambda d: d.update(robot=[1]), "robot", "expected a table")
+
+
+def test_nan_and_inf_rejected(paper_dict):
+    expect_error(paper_dict, lambda d: d["task"].update(delta=float("nan")), "task.delta", "finite")
+    expect_error(paper_dict, lambda d: d["surface"].update(stiffness=float("inf")), "surface.stiffness", "finite")
+    expect_error(paper_dict, lambda d: d["obstacles"][0].update(center=[0.0, float("-inf"), 0.0]),
+                 "obstacles[0].center[1]", "finite")
+    # Through TOML's own nan/inf literals too.
+    text = surfctl.data_path("paper.toml").read_text().replace("desired_force = 2.0", "desired_force = nan")
+    with pytest.raises(ScenarioError, match=r"task\.desired_force.*finite"):
+        parse_scenario(text)
+
+
+def test_value_ranges(paper_dict):
+    expect_error(paper_dict, lambda d: d["surface"].update(stiffness=0.0), "surface.stiffness", "0.0", "> 0")
+    expect_error(paper_dict, lambda d: d["surface"].update(stiffness=-5), "surface.stiffness", "> 0")
+    expect_error(paper_dict, lambda d: d["task"].update(desired_force=0.0), "task.desired_force", "> 0")
+    expect_error(paper_dict, lambda d: d["task"].update(desired_force=-2.0), "task.desired_force", "-2.0", "> 0")
+    expect_error(paper_dict, lambda d: d["surface"].update(semi_axes=[0.75, 0.0, 0.35]), "surface.semi_axes[1]", "> 0")
+    expect_error(paper_dict, lambda d: d["regions"][2].update(radius=-0.1), "regions[2].radius", "> 0")
+    expect_error(paper_dict, lambda d: d["surface"].update(damping=-1.0), "surface.damping", ">= 0")
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(alpha=1.5), "task.path.alpha", "(0, 1]")
+    expect_error(paper_dict, lambda d: d["sensor"].update(seed=-1), "sensor.seed", ">= 0")
+
+
+def test_delta_too_large_for_the_curvature(paper_dict):
+    # rho_m of the paper's ellipsoid is c^2/a = 0.35^2... = 0.0833 m for axes (0.75, 0.25, 0.35):
+    # the C++ BeltZone refuses 2 delta >= rho_m; the error names task.delta.
+    msg = expect_error(paper_dict, lambda d: d["task"].update(delta=0.05), "task.delta", "0.05", "rho_m")
+    assert "ValueError" not in msg
+
+
+def test_velocity_and_position_limit_overrides(paper_dict):
+    expect_error(paper_dict, lambda d: d["robot"].update(velocity_limits=[0.6, 0.6, 1.2, 0.0, 1.2, 3.7, 3.7]),
+                 "robot.velocity_limits[3]", "> 0")
+    expect_error(paper_dict, lambda d: d["robot"].update(velocity_limits=[0.6, -0.6, 1.2, 1.2, 1.2, 3.7, 3.7]),
+                 "robot.velocity_limits[1]", "> 0")
+    expect_error(paper_dict, lambda d: d["robot"].update(velocity_limits=[0.6, 0.6]), "robot.velocity_limits",
+                 "expected 7")
+    lower = [-3.1, -1.6, -3.0, -2.4, -4.5, -2.9, -4.5]
+    upper = [3.1, 1.6, 3.0, 2.4, 4.5, 2.9, 4.5]
+    bad_upper = list(upper)
+    bad_upper[2] = -3.0
+    expect_error(paper_dict, lambda d: d["robot"].update(position_limits={"lower": lower, "upper": bad_upper}),
+                 "robot.position_limits", "joint 2", "lower < upper")
+    expect_error(paper_dict, lambda d: d["robot"].update(position_limits={"lower": lower}),
+                 "robot.position_limits.upper", "missing")
+    s = load_modified(paper_dict, lambda d: d["robot"].update(position_limits={"lower": lower, "upper": upper},
+                                                             velocity_limits=[0.5] * 7))
+    assert s.robot.velocity_limits == (0.5,) * 7
+
+
+def test_start_and_consistency(paper_dict):
+    def both(d):
+        d["task"]["start_joints"] = [0.0] * 7
+    expect_error(paper_dict, both, "task.start_joints", "one of the two")
+
+    def joints(q):
+        def edit(d):
+            d["task"].pop("start_tool_position")
+            d["task"]["start_joints"] = q
+        return edit
+    expect_error(paper_dict, joints([0.0] * 6), "task.start_joints", "expected 7")
+    expect_error(paper_dict, joints([0.0, 2.0, 0, 0, 0, 0, 0]), "task.start_joints[1]", "joint limits")
+    assert load_modified(paper_dict, joints([0.0] * 7)).task.start_joints == (0.0,) * 7
+    expect_error(paper_dict, lambda d: d["controller"].update(type="kinematic"), "controller.type", "kinematic")
+    expect_error(paper_dict, lambda d: d["robot"].update(urdf="/no/such/robot.urdf"), "robot.urdf", "does not exist")
+
+
+def test_overrides_bring_the_matching_plant():
+    s = load_scenario("paper")
+    k = s.with_overrides(controller="kinematic")
+    assert k.controller.type == "kinematic" and k.plant.type == "kinematic"
+    d = k.with_overrides(plant="double_integrator")
+    assert d.controller.type == "dynamic" and d.plant.type == "double_integrator"
+    p = s.with_overrides(nav_form="paper", cross_term="paper", max_duration=1.5)
+    assert (p.controller.nav_form, p.controller.cross_term, p.simulation.max_duration) == ("paper", "paper", 1.5)
+    with pytest.raises(ScenarioError, match="controller.nav_form"):
+        s.with_overrides(nav_form="nope")
+    with pytest.raises(ScenarioError, match="controller.type"):
+        s.with_overrides(plant="ode", controller="kinematic")
+
+
+def test_path_variants(paper_dict):
+    def raster(d):
+        d["task"]["path"] = {"type": "raster", "start_at_target": True, "width_s1": 0.2, "height_s2": 0.1,
+                             "passes": 3}
+    s = load_modified(paper_dict, raster)
+    assert s.task.path.type == "raster" and s.task.path.passes == 3
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(center_s1s2=[0.0, 0.0]), "task.path.center_s1s2",
+                 "start_at_target")
+    s = load_modified(paper_dict, lambda d: d["task"].update(path={"type": "none"}))
+    assert s.task.path.type == "none"
+    expect_error(paper_dict, lambda d: d["task"].update(path={"type": "none", "alpha": 0.5}), "task.path.alpha",
+                 "unknown key")
+
+
+def test_other_surface_types(paper_dict):
+    def sphere(d):
+        d["surface"] = {"type": "sphere", "center": [0.0, 0.0, 0.0], "radius": 0.3, "stiffness": 100.0}
+    assert load_modified(paper_dict, sphere).surface.radius == 0.3
+
+    def plane(d):
+        d["surface"] = {"type": "plane", "position": [0, 0, 0], "half_extents": [0.5, 0.5], "stiffness": 50.0}
+    assert load_modified(paper_dict, plane).surface.half_extents == (0.5, 0.5)
