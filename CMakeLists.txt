@@ -58,7 +58,8 @@ if(NOT SURFCTL_BUILD_PYTHON)
   install(EXPORT surfctlTargets NAMESPACE surfctl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/surfctl)
   configure_package_config_file(cmake/surfctlConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/surfctlConfig.cmake
-    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/surfctl)
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/surfctl
+    PATH_VARS CMAKE_INSTALL_DATADIR)
   write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/surfctlConfigVersion.cmake
     COMPATIBILITY SameMinorVersion)
   install(FILES
