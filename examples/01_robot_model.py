@@ -13,7 +13,7 @@ q = np.array([0.0, 0.5, 0.0, 1.0, 0.0, 0.8, 0.0])
 tool = model.forward_kinematics(q)
 J = model.jacobian(q)
 M = model.mass_matrix(q)
-G = model.gravity_torque(q)
+G = model.gravity(q)
 
 print(f"{model.name}: {model.dof} joints, moving mass {model.moving_mass:.2f} kg")
 print("tool point (world):", tool[:3, 3])

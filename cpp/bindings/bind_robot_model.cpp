@@ -73,8 +73,9 @@ void bind_robot_model(py::module_& m) {
           [](RobotModel& self, const py::object& T) { self.setBasePlacement(isometryArg(T, "base_placement")); },
           "4x4 pose of the base link in the world frame")
       .def_property(
-          "gravity", [](const RobotModel& self) { return Eigen::Vector3d(self.gravity()); },
-          [](RobotModel& self, const py::object& g) { self.setGravity(vector3Arg(g, "gravity")); })
+          "gravity_vector", [](const RobotModel& self) { return Eigen::Vector3d(self.gravity()); },
+          [](RobotModel& self, const py::object& g) { self.setGravity(vector3Arg(g, "gravity_vector")); },
+          "gravity in the world frame, m/s^2 (default (0, 0, -9.81))")
       .def_property_readonly("position_limits",
                              [](const RobotModel& self) {
                                return py::make_tuple(Eigen::VectorXd(self.positionLower()),
@@ -154,7 +155,7 @@ void bind_robot_model(py::module_& m) {
           },
           py::arg("q"), py::arg("qd"), "C(q, qd) qd")
       .def(
-          "gravity_torque",
+          "gravity",
           [](RobotModel& self, const py::object& q) {
             const Eigen::VectorXd qv = vectorArg(q, self.dof(), "q");
             self.checkConfiguration(qv);

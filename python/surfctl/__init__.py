@@ -1,14 +1,67 @@
 """surfctl: compliant surface tasks for redundant robot arms.
 
-The C++ core lives in :mod:`surfctl._core`; this package re-exports it and adds
-scenario files, logs, figures and the command line.
+The C++ core lives in :mod:`surfctl._core`; this package re-exports its main types and
+adds scenario files, the simulation wrapper with its logs, figures, the summary against
+the paper's claims, and the command line.
 """
-from ._core import JointInfo, JointType, RobotModel, __version__
+from ._core import (
+    BeltRegion,
+    BeltZone,
+    BodySphere,
+    ClearanceQuery,
+    Cylinder,
+    DoubleIntegratorPlant,
+    DynamicController,
+    DynamicControllerParams,
+    EllipsePath,
+    Ellipsoid,
+    EllipsoidObstacle,
+    JointInfo,
+    JointTrajectory,
+    JointType,
+    KinematicController,
+    KinematicControllerParams,
+    NavigationForm,
+    NavigationFunction,
+    NavigationMode,
+    NavigationParams,
+    OdePlant,
+    OdePlantOptions,
+    Plane,
+    RasterPath,
+    RobotModel,
+    Scene,
+    Sphere,
+    SurfaceRegion,
+    TaskPlan,
+    __version__,
+    body_spheres_from_collision_geometry,
+    lift_path,
+    solve_surface_target,
+    solve_tool_target,
+)
 from .models import data_path, pa10
 from .scenario import Scenario, ScenarioError, load_scenario, parse_scenario
 from .simulation import Log, Simulation
 from .summary import format_summary, summarize
 
-__all__ = ["JointInfo", "JointType", "RobotModel", "__version__", "data_path", "pa10",
-           "Scenario", "ScenarioError", "load_scenario", "parse_scenario", "Simulation", "Log", "summarize",
-           "format_summary"]
+
+def draw_scene(*args, **kwargs):
+    """Draw a scene in 3-D and save it as a PNG (see :func:`surfctl.plots.draw_scene`).
+
+    Imported lazily so that ``import surfctl`` does not load matplotlib.
+    """
+    from .plots import draw_scene as _draw_scene
+
+    return _draw_scene(*args, **kwargs)
+
+__all__ = [
+    "BeltRegion", "BeltZone", "BodySphere", "ClearanceQuery", "Cylinder", "DoubleIntegratorPlant",
+    "DynamicController", "DynamicControllerParams", "EllipsePath", "Ellipsoid", "EllipsoidObstacle", "JointInfo",
+    "JointTrajectory", "JointType", "KinematicController", "KinematicControllerParams", "NavigationForm",
+    "NavigationFunction", "NavigationMode", "NavigationParams", "OdePlant", "OdePlantOptions", "Plane", "RasterPath",
+    "RobotModel", "Scene", "Sphere", "SurfaceRegion", "TaskPlan", "__version__",
+    "body_spheres_from_collision_geometry", "lift_path", "solve_surface_target", "solve_tool_target",
+    "data_path", "pa10", "draw_scene", "Scenario", "ScenarioError", "load_scenario", "parse_scenario",
+    "Log", "Simulation", "format_summary", "summarize",
+]

@@ -146,6 +146,53 @@ def _scene(log, sim, mask: np.ndarray, path: Path, title: str) -> str:
     return _save(fig, path)
 
 
+def draw_scene(model, scene, q=None, belt=None, path=None, out="scene.png", title="surfctl scene") -> str:
+    """Draw a scene in 3-D and save it as a PNG; returns the file name.
+
+    The surface (grey), the outer boundary g2 of the belt zone (green, when ``belt`` is
+    given), the obstacles (red), the surface regions (orange), the robot's body spheres at
+    configuration ``q`` (blue, when given) and a tool path (``path``: an (n, 3) array of
+    points, when given).
+    """
+    from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the 3d projection)
+
+    fig = plt.figure(figsize=(7.5, 6.5))
+    ax = fig.add_subplot(111, projection="3d")
+    if scene.surface is not None:
+        _wire(ax, *_surface_grid(scene.surface), color="0.55", alpha=0.5)
+        if belt is not None:
+            b = scene.surface.param_bounds()
+            u = np.linspace(b.s1_min, b.s1_max, 30)
+            v = np.linspace(b.s2_min, b.s2_max, 15)
+            P = np.array([[belt.g2(a, c) for a in u] for c in v])
+            _wire(ax, P[..., 0], P[..., 1], P[..., 2], color="tab:green", alpha=0.25)
+    for o in scene.obstacles:
+        e = o.shape
+        _wire(ax, *_ellipsoid_grid(e.center, e.semi_axes, e.rotation, 16, 9), color="tab:red", alpha=0.8)
+    for r in scene.regions:
+        _wire(ax, *_ellipsoid_grid(r.center, (r.radius,) * 3, None, 14, 8), color="tab:orange", alpha=0.6)
+    if q is not None:
+        names = list(model.link_names)
+        poses = {i: np.asarray(model.link_pose(q, name)) for i, name in enumerate(names)}
+        for sphere in scene.body_spheres:
+            T = poses[sphere.link]
+            c = T[:3, :3] @ np.asarray(sphere.center) + T[:3, 3]
+            _wire(ax, *_ellipsoid_grid(c, (sphere.radius,) * 3, None, 9, 6), color="tab:blue", alpha=0.35)
+        tip = np.asarray(model.forward_kinematics(q))[:3, 3]
+        ax.scatter(*tip, color="k", s=12, label="tool point")
+    if path is not None:
+        pts = np.asarray(path, dtype=float).reshape(-1, 3)
+        ax.plot(*pts.T, color="tab:blue", lw=1.5, label="tool path")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.set_title(title)
+    ax.view_init(elev=20, azim=-70)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="upper left", fontsize=7)
+    return _save(fig, Path(out))
+
+
 def plot_all(log, out_dir, sim=None, desired_force: Optional[float] = None) -> Dict[str, str]:
     """Write every figure into out_dir; returns {name: path}. `sim` (a Simulation) is needed for 3-D scenes."""
     out = Path(out_dir)

@@ -193,3 +193,22 @@ def test_wrong_shape_matrices_raise_value_error():
     bad_row[3, 0] = 1.0
     with pytest.raises(ValueError, match="last row"):
         _core.Cylinder(bad_row, 0.2, 0.5)
+
+
+def test_top_level_api_and_scene_drawing(tmp_path):
+    """The package-level names of the geometry issue, and the 3-D scene helper."""
+    import surfctl
+
+    e = surfctl.Ellipsoid(center=(0.0, 0.0, 0.0), semi_axes=(0.75, 0.25, 0.35))
+    r = e.project((1.0, 0.0, 0.0))
+    assert abs(r.signed_distance - 0.25) < 1e-12
+    model = surfctl.pa10(tool_offset=(0.0, 0.0, 0.1))
+    scene = surfctl.Scene(surface=e,
+                          obstacles=[surfctl.EllipsoidObstacle((-0.3, -0.4, 0.1), (0.05, 0.10, 0.20))],
+                          regions=[surfctl.SurfaceRegion((-0.33, -0.08, 0.18), 0.12)],
+                          body_spheres=surfctl.body_spheres_from_collision_geometry(model).spheres)
+    belt = surfctl.BeltZone(e, 0.03, 0.02, 0.005)
+    out = surfctl.draw_scene(model, scene, q=[0.0, 0.5, 0.0, 1.0, 0.0, 0.5, 0.0], belt=belt,
+                             path=[[0.0, -0.3, 0.0], [0.1, -0.3, 0.05]], out=tmp_path / "scene.png")
+    data = open(out, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000

@@ -49,7 +49,7 @@ def test_round_trip_and_gravity_hold(model, far_surface):
     np.testing.assert_allclose(plant.qd, qd, atol=1e-9)
     plant.set_state(q, np.zeros(7))
     for _ in range(40):
-        plant.step(model.gravity_torque(plant.q))
+        plant.step(model.gravity(plant.q))
     np.testing.assert_allclose(plant.q, q, atol=1e-6)
     assert plant.step_count == 40
     assert plant.time == pytest.approx(0.1)
@@ -96,7 +96,7 @@ def test_short_press_reads_k_times_depth():
     rail = rail_at(p, n, r, 0.002)
     plant = _core.OdePlant(rail, surface, K, damping=2.0 * math.sqrt(K), tip_radius=r)
     for _ in range(400):
-        plant.step(rail.gravity_torque(plant.q) + F)
+        plant.step(rail.gravity(plant.q) + F)
     assert plant.in_contact
     assert plant.penetration == pytest.approx(F / K, rel=0.01)
     assert plant.normal_force == pytest.approx(K * plant.penetration, rel=0.01)
@@ -106,7 +106,7 @@ def test_short_press_reads_k_times_depth():
     np.testing.assert_allclose(s.normal, n, atol=1e-6)
     # Pull away: exactly zero force.
     for _ in range(200):
-        plant.step(rail.gravity_torque(plant.q) - F)
+        plant.step(rail.gravity(plant.q) - F)
     assert not plant.in_contact
     assert plant.normal_force == 0.0
     np.testing.assert_array_equal(plant.contact_force, np.zeros(3))
@@ -120,7 +120,7 @@ def test_events_are_reported(model, far_surface):
     obstacle = _core.EllipsoidObstacle(centre[:3] + [0.08, 0.0, 0.0], [0.05, 0.05, 0.05])
     plant = _core.OdePlant(model, far_surface, 100.0, body_spheres=[sphere], obstacles=[obstacle])
     plant.set_state(q, np.zeros(7))
-    plant.step(model.gravity_torque(q))
+    plant.step(model.gravity(q))
     events = plant.events
     assert len(events) == 1
     e = events[0]

@@ -52,7 +52,7 @@ def test_dynamics_round_trip(model):
     np.testing.assert_allclose(M, M.T, atol=1e-12)
     assert np.all(np.linalg.eigvalsh(M) > 0)
     tau = model.inverse_dynamics(q, qd, qdd)
-    np.testing.assert_allclose(M @ qdd + model.coriolis(q, qd) + model.gravity_torque(q), tau, atol=1e-9)
+    np.testing.assert_allclose(M @ qdd + model.coriolis(q, qd) + model.gravity(q), tau, atol=1e-9)
 
 
 def test_copy_is_independent(model):

@@ -1,0 +1,85 @@
+// The control step on the paper's scenario (makePaperScenario): the navigation
+// function (mode A far from the goal; mode B on the surface with a moving destination),
+// the kinematic controller, the dynamic controller (everything one period does: three
+// field evaluations, the dynamics, J_vᵀF), and one whole Simulation step with the ODE
+// plant in contact. Use --benchmark_repetitions for medians; bench/README.md has numbers.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "surfctl/paper_scenario.hpp"
+
+namespace {
+
+using namespace surfctl;
+
+const PaperScenario& paper() {
+  static const PaperScenario s = makePaperScenario(std::string(SURFCTL_DATA_DIR) + "/pa10.urdf");
+  return s;
+}
+
+// A point in the middle of the tracked path: q on the reference, moving.
+struct TrackingState {
+  Eigen::VectorXd q_d, qd_d, qdd_d, q, qd;
+  explicit TrackingState(const PaperScenario& s) : q_d(7), qd_d(7), qdd_d(7) {
+    const JointTrajectory& path = *s.plan.path;
+    path.sample(path.startTime() + 0.5 * path.duration(), q_d, qd_d, qdd_d);
+    q = q_d + Eigen::VectorXd::Constant(7, 1e-3);
+    qd = qd_d;
+  }
+};
+
+void BM_NavigationModeA(benchmark::State& state) {
+  const PaperScenario& s = paper();
+  NavigationFunction nav(s.model, s.scene, s.belt, s.params.kinematic.navigation);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+  for (auto _ : state) benchmark::DoNotOptimize(nav.evaluate(NavigationMode::A, s.q0, s.plan.q_target, zero).V);
+}
+BENCHMARK(BM_NavigationModeA);
+
+void BM_NavigationModeBMovingTarget(benchmark::State& state) {
+  const PaperScenario& s = paper();
+  NavigationFunction nav(s.model, s.scene, s.belt, s.params.kinematic.navigation);
+  const TrackingState x(s);
+  for (auto _ : state) benchmark::DoNotOptimize(nav.evaluate(NavigationMode::B, x.q, x.q_d, x.qd_d).V);
+}
+BENCHMARK(BM_NavigationModeBMovingTarget);
+
+void BM_KinematicControllerStep(benchmark::State& state) {
+  const PaperScenario& s = paper();
+  KinematicController ctrl(s.model, s.scene, s.belt, s.params.kinematic);
+  const TrackingState x(s);
+  for (auto _ : state) benchmark::DoNotOptimize(ctrl.compute(NavigationMode::B, x.q, x.q_d, x.qd_d).qd_cmd.data());
+}
+BENCHMARK(BM_KinematicControllerStep);
+
+void BM_DynamicControllerStep(benchmark::State& state) {
+  const PaperScenario& s = paper();
+  DynamicController ctrl(s.model, s.scene, s.belt, s.params);
+  const TrackingState x(s);
+  Eigen::VectorXd tau(7);
+  const Eigen::Vector3d force(0.0, 2.0, 0.0);
+  for (auto _ : state) {
+    ctrl.step(NavigationMode::B, x.q, x.qd, x.q_d, x.qd_d, x.qdd_d, force, tau);
+    benchmark::DoNotOptimize(tau.data());
+  }
+}
+BENCHMARK(BM_DynamicControllerStep);
+
+void BM_SimulationStepOdeInContact(benchmark::State& state) {
+  const PaperScenario& s = paper();
+  TaskPlan plan = s.plan;
+  plan.path.reset();
+  plan.stabilize_duration = 1e6;  // stay in stabilization, pressing, for as long as we time
+  SimulationOptions options = s.options;
+  options.max_steps = 2000000;
+  Simulation sim(s.model, s.scene, s.belt, plan, s.params, options, s.q0);
+  while (sim.contactStep() < 0 && sim.step()) {
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(sim.step());
+}
+BENCHMARK(BM_SimulationStepOdeInContact);
+
+}  // namespace
+
+BENCHMARK_MAIN();
