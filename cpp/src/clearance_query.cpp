@@ -2,24 +2,9 @@
 
 #include <cmath>
 
-#include "surfctl/ellipsoid.hpp"
 
 namespace surfctl {
 
-namespace {
-
-// A cheap lower bound on the distance from p to an ellipsoid's surface, for points
-// outside it: with u = A⁻¹Rᵀ(p − c) and ρ = ‖u‖ ≥ 1, p lies on the homothetic ellipsoid
-// ρE = E + (ρ − 1)E ⊇ E + (ρ − 1) a_min B, so the distance is at least (ρ − 1) a_min; it is
-// also at least the distance to the bounding sphere, ‖p − c‖ − a_max. Returns −inf inside.
-double ellipsoidDistanceLowerBound(const Ellipsoid& e, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d local = e.rotation().transpose() * (p - e.center());
-  const double rho = local.cwiseQuotient(e.semiAxes()).norm();
-  if (rho < 1.0) return -std::numeric_limits<double>::infinity();
-  return std::max((rho - 1.0) * e.semiAxes().minCoeff(), local.norm() - e.semiAxes().maxCoeff());
-}
-
-}  // namespace
 
 ClearanceQuery::ClearanceQuery(const RobotModel& model, const Scene& scene) : scene_(scene) {
   scene_.validate(model);
@@ -41,7 +26,6 @@ ClearanceQuery::ClearanceQuery(const RobotModel& model, const Scene& scene) : sc
   exact_.assign(pairs_.size(), 0);
   gradients_.setZero(model.dof(), size());
   sphere_world_.assign(scene_.body_spheres.size(), Eigen::Vector3d::Zero());
-  surface_ellipsoid_ = dynamic_cast<const Ellipsoid*>(scene_.surface.get());
   for (const BodySphere& s : scene_.body_spheres) sphere_names_.push_back(s.name.empty() ? "sphere" : s.name);
 }
 
@@ -84,7 +68,7 @@ void ClearanceQuery::evaluate(const RobotModel& model, double cutoff) {
       case ClearanceKind::BodyObstacle:
       case ClearanceKind::TipObstacle: {
         const EllipsoidObstacle& o = scene_.obstacles[static_cast<std::size_t>(pr.other)];
-        const double bound = ellipsoidDistanceLowerBound(o.shape(), p) - r;
+        const double bound = o.shape().signedDistanceLowerBound(p) - r;
         if (bound > cutoff) {
           c.value = bound;
           refined = false;
@@ -94,8 +78,7 @@ void ClearanceQuery::evaluate(const RobotModel& model, double cutoff) {
         break;
       }
       case ClearanceKind::BodySurface: {
-        const double bound = surface_ellipsoid_ ? ellipsoidDistanceLowerBound(*surface_ellipsoid_, p) - r
-                                                : -std::numeric_limits<double>::infinity();
+        const double bound = scene_.surface->signedDistanceLowerBound(p) - r;
         if (bound > cutoff) {
           c.value = bound;
           refined = false;

@@ -243,4 +243,11 @@ Projection Ellipsoid::projectPoint(const Eigen::Vector3d& p) const {
   return out;
 }
 
+double Ellipsoid::signedDistanceLowerBound(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d local = rotation_.transpose() * (p - center_);
+  const double rho = local.cwiseQuotient(semi_axes_).norm();
+  if (!(rho >= 1.0)) return -std::numeric_limits<double>::infinity();
+  return std::max((rho - 1.0) * semi_axes_.minCoeff(), local.norm() - semi_axes_.maxCoeff());
+}
+
 }  // namespace surfctl

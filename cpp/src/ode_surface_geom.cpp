@@ -87,7 +87,10 @@ int sphereSurfaceContact(const Surface& surface, const dReal centre[3], dReal ra
     return 0;
   }
   try {
-    const Projection pr = surface.project(Eigen::Vector3d(centre[0], centre[1], centre[2]));
+    const Eigen::Vector3d c(centre[0], centre[1], centre[2]);
+    // Most body spheres are far from the surface: skip the exact projection for them.
+    if (surface.signedDistanceLowerBound(c) > radius) return 0;
+    const Projection pr = surface.project(c);
     const double depth = radius - pr.signed_distance;
     // ∇σ, not `normal`: they agree wherever the closest point is inside the surface, and
     // beyond the border of a patch ∇σ is the true separating direction.

@@ -1,3 +1,4 @@
+#include <limits>
 #include "surfctl/surface.hpp"
 
 #include <cmath>
@@ -147,6 +148,10 @@ Projection Surface::project(const Eigen::Vector3d& p) const {
                                 ", expected a point with finite coordinates");
   }
   return projectPoint(p);
+}
+
+double Surface::signedDistanceLowerBound(const Eigen::Vector3d&) const {
+  return -std::numeric_limits<double>::infinity();
 }
 
 }  // namespace surfctl

@@ -363,3 +363,30 @@ TEST(Geometry, BeltAndClearanceQueriesAllocateNothing) {
 
 }  // namespace
 }  // namespace surfctl
+
+namespace surfctl {
+namespace {
+
+// The cheap bound used to cull far pairs must never exceed the true signed distance.
+TEST(SignedDistanceLowerBound, NeverExceedsTheSignedDistance) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  const Ellipsoid shapes[] = {Ellipsoid(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.75, 0.25, 0.35)),
+                              Ellipsoid(Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Vector3d(1.0, 0.01, 0.5),
+                                        Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix())};
+  const Sphere sphere(Eigen::Vector3d(0.2, 0.0, -0.1), 0.4);
+  int tight = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    for (const Ellipsoid& e : shapes) {
+      const double bound = e.signedDistanceLowerBound(p), sigma = e.signedDistance(p);
+      EXPECT_LE(bound, sigma + 1e-12);
+      if (bound > 0.5 * sigma && sigma > 0.0) ++tight;
+    }
+    EXPECT_NEAR(sphere.signedDistanceLowerBound(p), sphere.signedDistance(p), 1e-12);
+  }
+  EXPECT_GT(tight, 10000);  // useful, not just valid
+}
+
+}  // namespace
+}  // namespace surfctl

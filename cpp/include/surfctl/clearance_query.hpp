@@ -10,8 +10,7 @@
 // J_p the Jacobian of the sphere's centre.
 //
 // Real-time contract: construct once; evaluate() allocates nothing. Pairs whose cheap
-// lower bound (for ellipsoids: from the homothetic ellipsoid through the point and the
-// bounding sphere) exceeds `cutoff` are not
+// lower bound (Surface::signedDistanceLowerBound) exceeds `cutoff` are not
 // refined: their value is that lower bound, exact(i) is false and their gradient is
 // zero — a navigation function with influence distance ≤ cutoff is unaffected, and the
 // minimum is exact whenever it is below the cutoff.
@@ -23,8 +22,6 @@
 #include "surfctl/scene.hpp"
 
 namespace surfctl {
-
-class Ellipsoid;
 
 enum class ClearanceKind { BodyObstacle, BodySurface, TipRegion, TipObstacle };
 
@@ -67,7 +64,6 @@ class ClearanceQuery {
   std::vector<char> exact_;
   Eigen::MatrixXd gradients_;
   std::vector<Eigen::Vector3d> sphere_world_;
-  const Ellipsoid* surface_ellipsoid_ = nullptr;  // enables the cheap bound for the surface
   int tool_link_ = 0;
   int argmin_ = -1;
 };

@@ -47,6 +47,9 @@ class Ellipsoid final : public Surface {
 
   /// c₃²/a for sorted semi-axes a ≥ b ≥ c₃ (derivation in ellipsoid.cpp).
   double minRadiusOfCurvature() const override;
+  /// Outside (ρ = ‖A⁻¹Rᵀ(p − c)‖ ≥ 1), p lies on ρE = E + (ρ − 1)E ⊇ E + (ρ − 1) a_min B, so
+  /// σ ≥ (ρ − 1) a_min; also σ ≥ ‖p − c‖ − a_max (the bounding sphere). Inside: −inf.
+  double signedDistanceLowerBound(const Eigen::Vector3d& p) const override;
   ParamBounds paramBounds() const override;
   std::unique_ptr<Surface> clone() const override;
   std::string typeName() const override { return "Ellipsoid"; }

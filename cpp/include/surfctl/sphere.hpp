@@ -23,6 +23,8 @@ class Sphere final : public Surface {
   double radius() const { return radius_; }
 
   double minRadiusOfCurvature() const override { return radius_; }
+  /// Exact: ‖p − c‖ − R.
+  double signedDistanceLowerBound(const Eigen::Vector3d& p) const override { return (p - center_).norm() - radius_; }
   ParamBounds paramBounds() const override;
   std::unique_ptr<Surface> clone() const override;
   std::string typeName() const override { return "Sphere"; }

@@ -81,6 +81,11 @@ class Surface {
 
   /// The paper's ρ_m: the smallest principal radius of curvature over the surface
   /// (+inf for a plane). Offsets along N by less than ρ_m stay regular (DESIGN.md §2.2).
+  /// A cheap lower bound L ≤ σ(p), for culling far pairs before an exact project():
+  /// −inf when the surface has none (the default). Allocation-free, no validation (the
+  /// callers are hot loops that check p themselves).
+  virtual double signedDistanceLowerBound(const Eigen::Vector3d& p) const;
+
   virtual double minRadiusOfCurvature() const = 0;
   virtual ParamBounds paramBounds() const = 0;
   virtual std::unique_ptr<Surface> clone() const = 0;
