@@ -140,6 +140,7 @@ void bind_simulation(py::module_& m) {
       .value("CONTROLLER_FAULT", SimEventType::ControllerFault)
       .value("APPROACH_TIMEOUT", SimEventType::ApproachTimeout)
       .value("NON_FINITE", SimEventType::NonFinite)
+      .value("SATURATION", SimEventType::Saturation)
       .def_property_readonly("label", [](SimEventType t) { return std::string(toString(t)); });
 
   py::class_<SimEvent>(m, "SimEvent", "One event of a run: type, step, index (joint/pair/phase...), value, fatal")

@@ -20,6 +20,7 @@ const char* toString(SimEventType type) {
     case SimEventType::ControllerFault: return "controller_fault";
     case SimEventType::ApproachTimeout: return "approach_timeout";
     case SimEventType::NonFinite: return "non_finite";
+    case SimEventType::Saturation: return "saturation";
   }
   return "unknown";
 }
@@ -233,6 +234,12 @@ bool Simulation::step() {
     if (mode_switch_step_ < 0) mode_switch_step_ = step_;
   } else if (diag->transition == ModeSwitch::Transition::LeftBelt) {
     addEvent(SimEventType::ModeToA, -1, diag->h, false);
+  }
+  if (mask != last_saturated_mask_) {
+    int count = 0;
+    for (int i = 0; i < n && i < 30; ++i) count += (mask >> i) & 1;
+    addEvent(SimEventType::Saturation, mask, count, false);
+    last_saturated_mask_ = mask;
   }
   if (contact_step_ < 0 && penetration_ > 0.0) {
     contact_step_ = step_;

@@ -503,6 +503,9 @@ class Simulation:
                 return _core.ControlStatus(e.index).description
             except ValueError:
                 return str(e.index)
+        if e.type == T.SATURATION:
+            joints = [names[i] for i in range(len(names)) if (e.index >> i) & 1]
+            return "saturated: " + (", ".join(joints) if joints else "none")
         if e.type == T.COLLISION:
             kinds = ["link-obstacle", "link-surface", "tip-obstacle", "link-link", "non-finite"]
             return kinds[e.index] if 0 <= e.index < len(kinds) else str(e.index)

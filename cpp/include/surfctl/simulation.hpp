@@ -47,6 +47,7 @@ enum class SimEventType {
   ControllerFault,      ///< the controller reported a status (index = ControlStatus)
   ApproachTimeout,      ///< mode A did not reach the belt zone in time
   NonFinite,            ///< NaN/inf state
+  Saturation,           ///< the set of saturated joints changed (index = bitmask of joints, value = count)
 };
 const char* toString(SimEventType type);
 
@@ -128,6 +129,7 @@ class Simulation {
   std::vector<char> velocity_flagged_;
   int last_status_ = 0;
   bool self_contact_reported_ = false;
+  int last_saturated_mask_ = 0;
 };
 
 }  // namespace surfctl
