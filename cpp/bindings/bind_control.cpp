@@ -17,6 +17,7 @@
 
 #include "array_checks.hpp"
 #include "bindings.hpp"
+#include "struct_helpers.hpp"
 #include "surfctl/body_spheres.hpp"
 #include "surfctl/clearance_query.hpp"
 #include "surfctl/dynamic_controller.hpp"
@@ -29,39 +30,6 @@
 namespace surfctl::python {
 
 namespace {
-
-
-/// A keyword constructor for a plain parameter struct: default-construct, then set each
-/// keyword as an attribute (pybind11 rejects unknown attributes of a class without
-/// dynamic_attr, so a typo is an error rather than silently ignored).
-template <typename T>
-T kwConstruct(const py::kwargs& kwargs) {
-  const py::object cls = py::type::of<T>();
-  py::object obj = py::cast(T(), py::return_value_policy::move);
-  for (const auto& item : kwargs) {
-    const std::string key = py::str(item.first);
-    if (!py::hasattr(cls, key.c_str()) || key.rfind('_', 0) == 0) {
-      throw py::type_error(std::string(py::str(cls.attr("__name__"))) + "() got an unexpected keyword argument '" +
-                           key + "'");
-    }
-    obj.attr(key.c_str()) = item.second;
-  }
-  return obj.cast<T>();
-}
-
-/// repr "Name(field=value, ...)" from a list of attribute names.
-std::string fieldRepr(const py::object& self, const char* name, std::initializer_list<const char*> fields) {
-  std::ostringstream s;
-  s << name << "(";
-  bool first = true;
-  for (const char* f : fields) {
-    if (!first) s << ", ";
-    first = false;
-    s << f << "=" << std::string(py::repr(self.attr(f)));
-  }
-  s << ")";
-  return s.str();
-}
 
 Eigen::VectorXd qArg(const RobotModel& model, const py::object& v, const char* name) {
   Eigen::VectorXd q = vectorArg(v, model.dof(), name);

@@ -14,6 +14,7 @@
 
 #include "array_checks.hpp"
 #include "bindings.hpp"
+#include "struct_helpers.hpp"
 #include "surfctl/belt_zone.hpp"
 #include "surfctl/joint_trajectory.hpp"
 #include "surfctl/path_lifting.hpp"
@@ -24,38 +25,6 @@
 namespace surfctl::python {
 
 namespace {
-
-
-/// Default-construct T, then set each keyword as an attribute; unknown or private names
-/// are a TypeError (pybind11 classes without dynamic_attr reject unknown attributes, but
-/// with an AttributeError that does not say which constructor was called).
-template <typename T>
-T kwConstruct(const py::kwargs& kwargs) {
-  const py::object cls = py::type::of<T>();
-  py::object obj = py::cast(T(), py::return_value_policy::move);
-  for (const auto& item : kwargs) {
-    const std::string key = py::str(item.first);
-    if (!py::hasattr(cls, key.c_str()) || key.rfind('_', 0) == 0) {
-      throw py::type_error(std::string(py::str(cls.attr("__name__"))) + "() got an unexpected keyword argument '" +
-                           key + "'");
-    }
-    obj.attr(key.c_str()) = item.second;
-  }
-  return obj.cast<T>();
-}
-
-std::string fieldRepr(const py::object& self, const char* name, std::initializer_list<const char*> fields) {
-  std::ostringstream s;
-  s << name << "(";
-  bool first = true;
-  for (const char* f : fields) {
-    if (!first) s << ", ";
-    first = false;
-    s << f << "=" << std::string(py::repr(self.attr(f)));
-  }
-  s << ")";
-  return s.str();
-}
 
 /// An optional configuration: None → empty (no seed), else exactly dof finite values.
 Eigen::VectorXd optionalQ(const RobotModel& model, const py::object& q, const char* name) {

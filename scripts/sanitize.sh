@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The C++ tests built with AddressSanitizer (+ LeakSanitizer) and UndefinedBehaviorSanitizer;
+# any report fails the run. The allocation-counting assertions are skipped in this build
+# (ASan owns malloc). Called by .ci/run after the test command.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=${JOBS:-2}
+bash scripts/install-system-deps.sh
+cmake -S . -B build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSURFCTL_SANITIZE=ON \
+  -DSURFCTL_BUILD_EXAMPLES=OFF -DSURFCTL_BUILD_TESTS=ON
+cmake --build build/sanitize -j"$JOBS"
+UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ASAN_OPTIONS=detect_leaks=1 \
+  ctest --test-dir build/sanitize --output-on-failure -j"$JOBS"
