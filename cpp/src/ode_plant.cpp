@@ -56,6 +56,7 @@ struct CollisionPair {
   PlantEventType type = PlantEventType::LinkObstacleCollision;
   int body_sphere = -1;
   int other = -1;
+  double reach = 0.0;  // sphere–sphere pairs: r_a + r_b, for the distance test before dCollide
 };
 
 }  // namespace
@@ -362,7 +363,7 @@ struct OdePlant::Impl {
         const bool i_first = bi >= 0;
         pairs.push_back(CollisionPair{i_first ? sphere_geoms[i] : sphere_geoms[k], i_first ? sphere_geoms[k] : sphere_geoms[i],
                                       false, PlantEventType::LinkLinkCollision, static_cast<int>(i_first ? i : k),
-                                      static_cast<int>(i_first ? k : i)});
+                                      static_cast<int>(i_first ? k : i), spheres[i].radius + spheres[k].radius});
       }
     }
     feedback.assign(pairs.size(), dJointFeedback{});
@@ -497,6 +498,14 @@ struct OdePlant::Impl {
     dContact contact;
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       const CollisionPair& pair = pairs[p];
+      if (pair.reach > 0.0) {
+        // Self-collision pairs are ~2400 of the PA10's pairs and nearly all far apart:
+        // a centre distance test is enough to skip them (the same test dCollide would make).
+        const dReal* pa = dGeomGetPosition(pair.a);
+        const dReal* pb = dGeomGetPosition(pair.b);
+        const double dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
+        if (dx * dx + dy * dy + dz * dz > pair.reach * pair.reach) continue;
+      }
       if (dCollide(pair.a, pair.b, 1, &contact.geom, sizeof(dContact)) < 1) continue;
       contact.surface = dSurfaceParameters{};
       contact.surface.mode = dContactSoftERP | dContactSoftCFM;
