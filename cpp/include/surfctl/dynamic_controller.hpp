@@ -40,9 +40,12 @@ struct DynamicControllerParams {
   /// the hard limit hold in discrete time. It is inactive whenever the backstepping law
   /// already respects the limit (docs/navigation.md).
   bool rate_guard = true;
-  /// The guard aims at (1 − margin)·u_max: the plant's q̈ differs from y by the model
-  /// mismatch and the integrator (≈ 0.1 % on the ODE plant), which must not cross the limit.
-  double rate_guard_margin = 0.005;
+  /// The guard aims at (1 − margin)·u_max: within one period the plant's q̈ departs from y
+  /// (the torque is held while M, C and G change: ≈ 1 % of y on the ODE plant, see
+  /// tests/cpp/test_ode_plant.cpp), and that must not carry q̇ over the limit. 0.5 % was
+  /// measured to be too little (a 1.0002 ratio found by tests/python/test_property_runs.py);
+  /// 1 % held there with 0.5 % to spare; 2 % is the default.
+  double rate_guard_margin = 0.02;
   double period = 0.0025;          ///< T, s (the control period the guard looks ahead)
   void validate() const;
 };
