@@ -167,14 +167,7 @@ double Ellipsoid::implicitValue(const Eigen::Vector3d& p) const {
 double Ellipsoid::minRadiusOfCurvature() const { return sorted_[2] * sorted_[2] / sorted_[0]; }
 
 ParamBounds Ellipsoid::paramBounds() const {
-  ParamBounds b;
-  b.s1_min = -M_PI;
-  b.s1_max = M_PI;
-  b.s1_periodic = true;
-  b.s2_min = -M_PI / 2.0;
-  b.s2_max = M_PI / 2.0;
-  b.s2_periodic = false;
-  return b;
+  return detail::longitudeLatitudeBounds();
 }
 
 std::unique_ptr<Surface> Ellipsoid::clone() const { return std::make_unique<Ellipsoid>(*this); }

@@ -174,10 +174,11 @@ bool Simulation::step() {
   const NavigationEvaluation& nav = controller_->navigation();
   const ClearanceQuery& cq = controller_->kinematic().navigation().clearances();
 
+  const Eigen::Vector3d tool_point = model_.forwardKinematics(q_).translation();
   // Without contact physics (double integrator / kinematic plants) the force is that of
   // the same spring the ODE plant models, K_e times the penetration, along −N.
   if (options_.plant != PlantKind::Ode) {
-    const BeltState bs = controller_->belt().state(model_.forwardKinematics(q_).translation());
+    const BeltState bs = controller_->belt().state(tool_point);
     penetration_ = bs.penetration;
     normal_force_ = bs.penetration > 0.0 ? options_.ode.stiffness * bs.penetration : 0.0;
     force_ = -normal_force_ * bs.projection.normal;
@@ -193,8 +194,7 @@ bool Simulation::step() {
   log_.qd.col(k) = qd_;
   log_.q_d.col(k) = diag->q_d;
   log_.qd_d.col(k) = diag->qd_d;
-  const Eigen::Isometry3d tool = model_.forwardKinematics(q_);
-  log_.tool.col(k) = tool.translation();
+  log_.tool.col(k) = tool_point;
   log_.target.col(k) = model_.forwardKinematics(diag->q_d).translation();
   log_.force.col(k) = force_;
   log_.normal_force[k] = normal_force_;

@@ -10,14 +10,7 @@ Sphere::Sphere(const Eigen::Vector3d& center, double radius) : center_(center), 
 }
 
 ParamBounds Sphere::paramBounds() const {
-  ParamBounds b;
-  b.s1_min = -M_PI;
-  b.s1_max = M_PI;
-  b.s1_periodic = true;
-  b.s2_min = -M_PI / 2.0;
-  b.s2_max = M_PI / 2.0;
-  b.s2_periodic = false;
-  return b;
+  return detail::longitudeLatitudeBounds();
 }
 
 std::unique_ptr<Surface> Sphere::clone() const { return std::make_unique<Sphere>(*this); }

@@ -154,4 +154,17 @@ double Surface::signedDistanceLowerBound(const Eigen::Vector3d&) const {
   return -std::numeric_limits<double>::infinity();
 }
 
+namespace detail {
+ParamBounds longitudeLatitudeBounds() {
+  ParamBounds b;
+  b.s1_min = -M_PI;
+  b.s1_max = M_PI;
+  b.s1_periodic = true;
+  b.s2_min = -M_PI / 2.0;
+  b.s2_max = M_PI / 2.0;
+  b.s2_periodic = false;
+  return b;
+}
+}  // namespace detail
+
 }  // namespace surfctl

@@ -123,6 +123,8 @@ void requireRotation(const char* owner, const char* field, const Eigen::Matrix3d
 void requirePose(const char* owner, const char* field, const Eigen::Isometry3d& pose);
 /// Wraps an angle into [−π, π) — the range every periodic angle parameter reports.
 double wrapAngle(double angle);
+/// s1 = longitude ∈ [−π, π) periodic, s2 = latitude ∈ [−π/2, π/2]: the ellipsoid's and the sphere's box.
+ParamBounds longitudeLatitudeBounds();
 }  // namespace detail
 
 }  // namespace surfctl
