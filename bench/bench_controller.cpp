@@ -5,7 +5,10 @@
 // plant in contact. Use --benchmark_repetitions for medians; bench/README.md has numbers.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <string>
+#include <vector>
 
 #include "surfctl/paper_scenario.hpp"
 
@@ -65,6 +68,31 @@ void BM_DynamicControllerStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DynamicControllerStep);
+
+// The same step timed one call at a time (steady_clock around each call), for the
+// distribution: counters p50_us, p99_us and max_us over the 20000 calls.
+void BM_DynamicControllerStepDistribution(benchmark::State& state) {
+  const PaperScenario& s = paper();
+  DynamicController ctrl(s.model, s.scene, s.belt, s.params);
+  const TrackingState x(s);
+  Eigen::VectorXd tau(7);
+  const Eigen::Vector3d force(0.0, 2.0, 0.0);
+  std::vector<double> us;
+  us.reserve(static_cast<std::size_t>(state.max_iterations));
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ctrl.step(NavigationMode::B, x.q, x.qd, x.q_d, x.qd_d, x.qdd_d, force, tau);
+    benchmark::DoNotOptimize(tau.data());
+    const auto t1 = std::chrono::steady_clock::now();
+    us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  std::sort(us.begin(), us.end());
+  auto pct = [&](double p) { return us[static_cast<std::size_t>(p * static_cast<double>(us.size() - 1))]; };
+  state.counters["p50_us"] = pct(0.50);
+  state.counters["p99_us"] = pct(0.99);
+  state.counters["max_us"] = us.back();
+}
+BENCHMARK(BM_DynamicControllerStepDistribution)->Iterations(20000);
 
 void BM_SimulationStepOdeInContact(benchmark::State& state) {
   const PaperScenario& s = paper();

@@ -165,12 +165,11 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
     }
   }
 
-  // Computed torque with the measured contact force.
-  model_.massMatrix(q, M_);
-  model_.coriolis(q, qd, c_);
-  model_.gravityTorque(q, g_);
-  tau.noalias() = M_ * d.y;
-  tau += c_ + g_;
+  // Computed torque with the measured contact force. M(q) y + C(q, q̇) q̇ + G(q) is
+  // exactly the inverse dynamics at (q, q̇, q̈ = y): one recursive Newton–Euler pass
+  // instead of three (KDL's JntToMass, JntToCoriolis and JntToGravity); the same
+  // quantity, different rounding (tests/cpp/test_robot_model.cpp checks the identity).
+  model_.inverseDynamics(q, qd, d.y, tau);
   if (params_.compensate_contact) {
     model_.updateKinematics(q);
     model_.toolJacobian(J6_);
