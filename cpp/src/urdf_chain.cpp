@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <urdf_model/model.h>
@@ -124,6 +125,22 @@ ChainDescription buildChainFromUrdf(const std::string& xml, const std::string& s
                                 ": not a valid URDF (malformed XML or a <robot> that urdfdom rejects; "
                                 "urdfdom printed the details above)");
   }
+  // urdfdom keeps the last of several parent joints of a link without a word: a link with
+  // two parents (a closed loop) must be refused here, or the chain would silently use one.
+  {
+    std::map<std::string, std::string> parent_joint;
+    for (const auto& kv : model->joints_) {
+      if (!kv.second) continue;
+      const std::string& child = kv.second->child_link_name;
+      const auto it = parent_joint.find(child);
+      if (it != parent_joint.end()) {
+        throw std::invalid_argument(source + ": link '" + child + "' is the child of two joints ('" + it->second +
+                                    "' and '" + kv.first +
+                                    "'); expected a tree (every link has at most one parent joint, no closed loops)");
+      }
+      parent_joint.emplace(child, kv.first);
+    }
+  }
   const urdf::LinkConstSharedPtr base = model->getLink(base_link);
   if (!base) {
     throw std::invalid_argument(source + ": unknown base link '" + base_link + "' (links: " + listLinks(*model) + ")");
@@ -166,6 +183,13 @@ ChainDescription buildChainFromUrdf(const std::string& xml, const std::string& s
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS:
       case urdf::Joint::PRISMATIC: {
+        if (joint.mimic) {
+          // A mimic joint is driven by another joint: the chain would have fewer independent
+          // coordinates than joints, and every joint here is commanded on its own.
+          throw std::invalid_argument(source + ": joint '" + joint.name + "' mimics joint '" + joint.mimic->joint_name +
+                                      "'; expected independently actuated joints only (no <mimic>) between '" +
+                                      base_link + "' and '" + tool_link + "'");
+        }
         const double n = axis.norm();
         if (!std::isfinite(n) || n < 1e-12) {
           throw std::invalid_argument(source + ": joint '" + joint.name + "' <axis xyz> is zero or not finite");
