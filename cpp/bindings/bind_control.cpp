@@ -470,6 +470,8 @@ void bind_control(py::module_& m) {
           },
           "tracking reference (JointTrajectory starting at q_target), or None")
       .def_readwrite("track_settle", &TaskPlan::track_settle, "s")
+      .def_readwrite("path_laps", &TaskPlan::path_laps, "times the (closed) path is tracked back to back, >= 1")
+      .def_property_readonly("track_duration", &TaskPlan::trackDuration, "path_laps x the path's duration (s)")
       .def("validate", &TaskPlan::validate, py::arg("dof"))
       .def("__repr__", [](const TaskPlan& p) {
         std::ostringstream o;

@@ -14,6 +14,7 @@
 #include "surfctl/ellipsoid_obstacle.hpp"
 #include "surfctl/plane.hpp"
 #include "surfctl/sphere.hpp"
+#include "surfctl/translated_surface.hpp"
 #include "surfctl/surface.hpp"
 #include "surfctl/surface_region.hpp"
 
@@ -123,6 +124,13 @@ void bind_geometry(py::module_& m) {
            py::arg("center"), py::arg("radius"))
       .def_property_readonly("center", [](const Sphere& s) { return Eigen::Vector3d(s.center()); })
       .def_property_readonly("radius", &Sphere::radius);
+
+  py::class_<TranslatedSurface, Surface>(m, "TranslatedSurface", "any surface moved by a translation (same normals)")
+      .def(py::init([](const Surface& inner, const py::object& offset) {
+             return TranslatedSurface(inner, vector3Arg(offset, "offset"));
+           }),
+           py::arg("inner"), py::arg("offset"))
+      .def_property_readonly("offset", [](const TranslatedSurface& s) { return Eigen::Vector3d(s.offset()); });
 
   py::class_<Plane, Surface>(m, "Plane", "Rectangular patch in the x-y plane of pose (4x4), normal = pose z axis")
       .def(py::init([](const py::object& pose, double hu, double hv) { return Plane(poseArg(pose, "pose"), hu, hv); }),

@@ -64,6 +64,8 @@ void bind_robot_model(py::module_& m) {
       .def_property_readonly("joints", &RobotModel::joints)
       .def_property_readonly("has_dynamics", &RobotModel::hasDynamics)
       .def_property_readonly("moving_mass", &RobotModel::movingMass)
+      .def("scale_masses", &RobotModel::scaleMasses, py::arg("factor"),
+           "multiply every link's mass and inertia by factor (in place)")
       .def("link_index", &RobotModel::linkIndex, py::arg("link_name"))
       .def_property(
           "tool_offset", [](const RobotModel& self) { return Eigen::Vector3d(self.toolOffset()); },

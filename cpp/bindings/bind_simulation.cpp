@@ -17,6 +17,7 @@
 
 #include "array_checks.hpp"
 #include "bindings.hpp"
+#include "struct_helpers.hpp"
 #include "surfctl/simulation.hpp"
 
 namespace surfctl::python {
@@ -29,7 +30,7 @@ const char* const kLogFields[] = {
     "target",        "force",         "h",        "penetration", "normal_force",   "phi",
     "V",             "xi_norm",       "min_clearance",       "min_obstacle_clearance",
     "min_region_clearance",           "min_surface_clearance", "min_joint_limit_margin",
-    "max_velocity_ratio",             "controller_us",
+    "max_velocity_ratio",             "controller_us", "sensed_force", "force_model_error",
 };
 
 py::array readOnly(py::array a) {
@@ -70,6 +71,8 @@ py::array logArray(const py::object& self_obj, const std::string& name) {
   if (name == "tool") return matrixView(L.tool, n, owner);
   if (name == "target") return matrixView(L.target, n, owner);
   if (name == "force") return matrixView(L.force, n, owner);
+  if (name == "sensed_force") return matrixView(L.sensed_force, n, owner);
+  if (name == "force_model_error") return vectorView(L.force_model_error, n, owner);
   // Scalars per step.
   if (name == "time") return vectorView(L.time, n, owner);
   if (name == "h") return vectorView(L.h, n, owner);
@@ -105,6 +108,55 @@ void bind_simulation(py::module_& m) {
 
   // OdePlantOptions is bound by bind_plants.cpp, which module.cpp calls first.
 
+  // ---- faults (docs/robustness.md): keyword-constructible value types
+  py::class_<SensorFaults>(m, "SensorFaults",
+                           "What the controller reads differs from the truth: Gaussian noise on q, qd, the force; a "
+                           "force dropout window; periodic one-sample force spikes. Keyword-constructible.")
+      .def(py::init([](const py::kwargs& kw) { return kwConstruct<SensorFaults>(kw); }))
+      .def_readwrite("q_noise_std", &SensorFaults::q_noise_std, "rad")
+      .def_readwrite("qd_noise_std", &SensorFaults::qd_noise_std, "rad/s")
+      .def_readwrite("force_noise_std", &SensorFaults::force_noise_std, "N per component")
+      .def_readwrite("seed", &SensorFaults::seed)
+      .def_readwrite("force_dropout_start", &SensorFaults::force_dropout_start, "s")
+      .def_readwrite("force_dropout_duration", &SensorFaults::force_dropout_duration, "s (0 = none)")
+      .def_readwrite("force_spike_start", &SensorFaults::force_spike_start, "s")
+      .def_readwrite("force_spike_interval", &SensorFaults::force_spike_interval, "s (0 = none)")
+      .def_readwrite("force_spike", &SensorFaults::force_spike, "N, world, added for one period")
+      .def("any", &SensorFaults::any);
+  py::class_<PlantMismatch>(m, "PlantMismatch",
+                            "The plant differs from the controller's model: masses, contact stiffness, surface "
+                            "position. Keyword-constructible.")
+      .def(py::init([](const py::kwargs& kw) { return kwConstruct<PlantMismatch>(kw); }))
+      .def_readwrite("mass_scale", &PlantMismatch::mass_scale)
+      .def_readwrite("stiffness_scale", &PlantMismatch::stiffness_scale)
+      .def_readwrite("surface_offset", &PlantMismatch::surface_offset, "m, world")
+      .def("any", &PlantMismatch::any);
+  py::class_<ExternalPush>(m, "ExternalPush",
+                           "An external force on a point of the arm for a time window. Keyword-constructible.")
+      .def(py::init([](const py::kwargs& kw) { return kwConstruct<ExternalPush>(kw); }))
+      .def_readwrite("force", &ExternalPush::force, "N, world")
+      .def_readwrite("link", &ExternalPush::link, "link index, -1 = the tool point")
+      .def_readwrite("point", &ExternalPush::point, "m, in the link frame")
+      .def_readwrite("start", &ExternalPush::start, "s")
+      .def_readwrite("duration", &ExternalPush::duration, "s (0 = none)")
+      .def("any", &ExternalPush::any);
+  py::class_<FaultOptions>(m, "FaultOptions", "sensor, plant and push faults (all off by default)")
+      .def(py::init([](const py::kwargs& kw) { return kwConstruct<FaultOptions>(kw); }))
+      .def_readwrite("sensor", &FaultOptions::sensor)
+      .def_readwrite("plant", &FaultOptions::plant)
+      .def_readwrite("push", &FaultOptions::push)
+      .def("any", &FaultOptions::any)
+      .def("validate", &FaultOptions::validate, py::arg("link_count"));
+  py::class_<ForceMonitorOptions>(m, "ForceMonitorOptions",
+                                  "Sensed vs predicted (K_e x penetration) normal force in contact; raises "
+                                  "force_mismatch after `duration` s outside tolerance + relative_tolerance x predicted")
+      .def(py::init([](const py::kwargs& kw) { return kwConstruct<ForceMonitorOptions>(kw); }))
+      .def_readwrite("enabled", &ForceMonitorOptions::enabled)
+      .def_readwrite("tolerance", &ForceMonitorOptions::tolerance, "N")
+      .def_readwrite("relative_tolerance", &ForceMonitorOptions::relative_tolerance)
+      .def_readwrite("duration", &ForceMonitorOptions::duration, "s")
+      .def_readwrite("stop", &ForceMonitorOptions::stop);
+
   py::class_<SimulationOptions>(m, "SimulationOptions",
                                 "plant (ODE / DOUBLE_INTEGRATOR / KINEMATIC), controller (DYNAMIC / KINEMATIC), ODE "
                                 "options (ode.period is the control period for every plant), stop_on_collision, "
@@ -126,6 +178,9 @@ void bind_simulation(py::module_& m) {
       .def_readwrite("ode", &SimulationOptions::ode)
       .def_readwrite("stop_on_collision", &SimulationOptions::stop_on_collision)
       .def_readwrite("max_steps", &SimulationOptions::max_steps)
+      .def_readwrite("log_every", &SimulationOptions::log_every, "log one row every n steps (>= 1)")
+      .def_readwrite("faults", &SimulationOptions::faults)
+      .def_readwrite("force_monitor", &SimulationOptions::force_monitor)
       .def("validate", &SimulationOptions::validate);
 
   py::enum_<SimEventType>(m, "SimEventType")
@@ -141,6 +196,8 @@ void bind_simulation(py::module_& m) {
       .value("APPROACH_TIMEOUT", SimEventType::ApproachTimeout)
       .value("NON_FINITE", SimEventType::NonFinite)
       .value("SATURATION", SimEventType::Saturation)
+      .value("FORCE_MISMATCH", SimEventType::ForceMismatch)
+      .value("FORCE_MISMATCH_CLEARED", SimEventType::ForceMismatchCleared)
       .def_property_readonly("label", [](SimEventType t) { return std::string(toString(t)); });
 
   py::class_<SimEvent>(m, "SimEvent", "One event of a run: type, step, index (joint/pair/phase...), value, fatal")
@@ -204,6 +261,8 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("options", [](const Simulation& s) { return s.options(); })
       .def_property_readonly("log_size", [](const Simulation& s) { return s.log().size; })
       .def_property_readonly("log_capacity", [](const Simulation& s) { return s.log().capacity; })
+      .def_property_readonly("max_steps", &Simulation::maxSteps, "steps the run may take")
+      .def_property_readonly("step_count", &Simulation::stepCount, "steps taken")
       .def_property_readonly_static("log_fields",
                                     [](const py::object&) {
                                       std::vector<std::string> names(std::begin(kLogFields), std::end(kLogFields));

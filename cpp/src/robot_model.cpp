@@ -188,6 +188,26 @@ double RobotModel::movingMass() const {
   return m;
 }
 
+void RobotModel::scaleMasses(double factor) {
+  if (!std::isfinite(factor) || factor <= 0.0) {
+    throw std::invalid_argument("RobotModel::scaleMasses: factor = " + std::to_string(factor) +
+                                ", expected a finite value > 0");
+  }
+  Impl& d = *impl_;
+  for (LinkInfo& link : d.desc.links) {
+    link.inertial.mass *= factor;
+    link.inertial.inertia *= factor;
+  }
+  // Rebuild the KDL chain with scaled segment inertias (a RigidBodyInertia scales
+  // linearly in the mass: m, m·c and the rotational inertia all carry the factor).
+  KDL::Chain scaled;
+  for (const KDL::Segment& seg : d.desc.chain.segments) {
+    scaled.addSegment(KDL::Segment(seg.getName(), seg.getJoint(), seg.getFrameToTip(), factor * seg.getInertia()));
+  }
+  d.desc.chain = scaled;
+  d.rebuildDynamicsSolvers();  // the solvers hold a reference to the chain they were built on
+}
+
 // ---------------------------------------------------------------- placement
 void RobotModel::setBasePlacement(const Eigen::Isometry3d& world_T_base) {
   const Eigen::Matrix3d& R = world_T_base.linear();

@@ -38,7 +38,12 @@ void TaskPlan::validate(int dof) const {
     throw std::invalid_argument("TaskPlan: path has " + std::to_string(path->dof()) + " joints; expected " +
                                 std::to_string(dof));
   }
+  if (path_laps < 1) {
+    throw std::invalid_argument("TaskPlan: path_laps = " + std::to_string(path_laps) + ", expected >= 1");
+  }
 }
+
+double TaskPlan::trackDuration() const { return path ? path_laps * path->duration() : 0.0; }
 
 SurfaceTaskController::SurfaceTaskController(const RobotModel& model, const Scene& scene, const BeltZone& belt,
                                              const TaskPlan& task, const DynamicControllerParams& params)
@@ -60,6 +65,12 @@ SurfaceTaskController::SurfaceTaskController(const RobotModel& model, const Scen
       throw std::invalid_argument("TaskPlan: the path starts " + std::to_string((q0 - task_.q_target).norm()) +
                                   " rad away from q_target; it must start at the stabilization target");
     }
+  }
+  if (task_.path) {
+    Eigen::VectorXd q1(n), qd1(n), qdd1(n), q0(n);
+    task_.path->sample(task_.path->startTime(), q0, qd1, qdd1);
+    task_.path->sample(task_.path->endTime(), q1, qd1, qdd1);
+    path_closed_ = (q1 - q0).norm() <= 1e-9;
   }
   reset(0.0);
 }
@@ -100,16 +111,28 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
       if (t - phase_start_ >= task_.stabilize_duration) enter(task_.path ? TaskPhase::Track : TaskPhase::Done);
       break;
     case TaskPhase::Track:
-      if (t - phase_start_ >= task_.path->duration() + task_.track_settle) enter(TaskPhase::Done);
+      if (t - phase_start_ >= task_.trackDuration() + task_.track_settle) enter(TaskPhase::Done);
       break;
     case TaskPhase::Done:
       break;
   }
   d.phase_time = t - phase_start_;
   if (d.phase == TaskPhase::Track) {
-    task_.path->sample(task_.path->startTime() + d.phase_time, d.q_d, d.qd_d, d.qdd_d);
+    // Lap k covers [k·D, (k+1)·D). A path closed in joint space is repeated; any other
+    // is run back and forth (odd laps reversed in time), since the lifted joint path of a
+    // closed surface curve generally ends elsewhere in the null space — both are
+    // continuous at rest at the lap boundaries. After the last lap its end is held.
+    const double D = task_.path->duration();
+    const int last_lap = task_.path_laps - 1;
+    const int lap = D > 0.0 ? std::min(static_cast<int>(std::floor(d.phase_time / D)), last_lap) : 0;
+    const double local = std::min(d.phase_time - lap * D, D);
+    const bool reversed = !path_closed_ && (lap % 2 == 1);
+    task_.path->sample(task_.path->startTime() + (reversed ? D - local : local), d.q_d, d.qd_d, d.qdd_d);
+    if (reversed) d.qd_d = -d.qd_d;  // q(D − s): the velocity flips, the acceleration does not
   } else if (d.phase == TaskPhase::Done && task_.path && !d.approach_timed_out) {
-    task_.path->sample(task_.path->endTime(), d.q_d, d.qd_d, d.qdd_d);  // hold the path end
+    // Hold where the last lap ended: the path's end, or its start after a reversed lap.
+    const bool ends_reversed = !path_closed_ && (task_.path_laps % 2 == 0);
+    task_.path->sample(ends_reversed ? task_.path->startTime() : task_.path->endTime(), d.q_d, d.qd_d, d.qdd_d);
   } else {
     d.q_d = task_.q_target;
     d.qd_d.setZero();

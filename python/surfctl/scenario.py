@@ -10,7 +10,10 @@ Every field is validated when the file is read: an error is a :class:`ScenarioEr
 errors that list the allowed keys. Checks that need the geometry (the belt zone against
 the surface's curvature, the limit overrides against the robot's joint count) build the
 C++ objects, so a scenario that loads is one that :class:`surfctl.Simulation` can build
-(the inverse kinematics of the start and the target can still fail there).
+(the inverse kinematics of the start and the target and the checks of
+:mod:`surfctl.setup_checks` — obstacles against the surface and the base, a start
+configuration in collision, a target off the surface, a path that cannot be time-scaled —
+can still fail there).
 """
 from __future__ import annotations
 
@@ -671,6 +674,11 @@ def _check_geometry(s: Scenario) -> None:
         rho = surface.min_radius_of_curvature()
         raise ScenarioError("task.delta", f"got {s.task.delta} (with eps_d = F_d/K_e = {s.eps_d:g} m, rho_m = "
                             f"{rho:g} m): {exc}", src) from None
+    # The run's length (its log is pre-allocated). The checks of the robot and the scene
+    # together run when the Simulation is set up (python/surfctl/setup_checks.py).
+    from . import setup_checks
+
+    setup_checks.check_run_length(s)
 
 
 def _description(value: Any, source: Optional[str]) -> str:

@@ -375,6 +375,8 @@ class Simulation:
             raise ScenarioError("task.delta", f"got {s.task.delta}: {exc}", s.source) from None
         self.params = build_params(s)
         self.options = build_options(s)
+        from . import setup_checks  # bad input the load cannot see (docs/bad-input.md)
+        setup_checks.check_scene_setup(self)
 
         # Start configuration: given, or by IK of the start tool point with the tool pointing
         # at the surface (the paper's start Euler angles use an unstated convention).
@@ -398,6 +400,7 @@ class Simulation:
             raise ScenarioError("task.target", f"got {s.task.target}: no feasible target configuration: {exc}",
                                 s.source) from None
         self.q_target = np.array(self.target.q)
+        setup_checks.check_reference_setup(self)
 
         self.path = None
         self.lifted = None

@@ -209,3 +209,199 @@ def test_other_surface_types(paper_dict):
     def plane(d):
         d["surface"] = {"type": "plane", "position": [0, 0, 0], "half_extents": [0.5, 0.5], "stiffness": 50.0}
     assert load_modified(paper_dict, plane).surface.half_extents == (0.5, 0.5)
+
+
+# --------------------------------------------------------------------------- bad input (issue 8, docs/bad-input.md)
+# Checks that need the robot and the geometry: at load (scenario._check_geometry ->
+# setup_checks.check_scene) or when the Simulation is set up (setup_checks.check_setup).
+from surfctl import setup_checks  # noqa: E402
+
+# A configuration of the paper's arm pressing at the paper's target (the tip centre is
+# eps_d - tip_radius = 15 mm inside the ellipsoid).
+PRESSING_Q = [0.463, 0.57, 0.471, 1.058, 0.899, 1.062, 0.0]
+
+
+def _start_joints(q):
+    def edit(d):
+        d["task"].pop("start_tool_position")
+        d["task"]["start_joints"] = list(q)
+    return edit
+
+
+def _both(*edits):
+    def edit(d):
+        for e in edits:
+            e(d)
+    return edit
+
+
+def expect_setup_error(base, edit, field, *fragments):
+    """The scenario loads, and building the Simulation raises a ScenarioError naming `field`."""
+    scenario = load_modified(base, edit)
+    with pytest.raises(ScenarioError) as info:
+        surfctl.Simulation(scenario)
+    err = info.value
+    assert err.field == field, str(err)
+    for fragment in (field,) + fragments:
+        assert fragment in str(err), str(err)
+    return str(err)
+
+
+def test_start_joints_inside_an_obstacle_a_region_or_the_surface(paper_dict):
+    # q = 0 is the arm straight up from its base at (0, -0.8, -0.5): tip at (0, -0.8, 0.945).
+    assert load_modified(paper_dict, _start_joints([0.0] * 7)).task.start_joints == (0.0,) * 7
+    expect_setup_error(paper_dict, _both(_start_joints([0.0] * 7),
+                                         lambda d: d["obstacles"][1].update(center=[0.0, -0.8, 0.3])),
+                       "task.start_joints", "x obstacle 1", "overlaps", "expected a collision-free start")
+    expect_setup_error(paper_dict, _both(_start_joints([0.0] * 7),
+                                         lambda d: d["regions"].append({"center": [0.0, -0.8, 0.945], "radius": 0.05})),
+                       "task.start_joints", "tip x region 3", "expected a collision-free start")
+    expect_setup_error(paper_dict, _start_joints(PRESSING_Q), "task.start_joints", "tip centre", "from the surface",
+                       "expected the tip outside the surface")
+
+
+def test_start_tool_position_without_a_feasible_configuration(paper_dict):
+    # Out of reach, inside an obstacle, inside the surface: the start IK refuses at set-up.
+    expect_setup_error(paper_dict, lambda d: d["task"].update(start_tool_position=[2.5, 0.0, 0.0]),
+                       "task.start_tool_position", "2.5", "no feasible start configuration")
+    expect_setup_error(paper_dict, lambda d: d["task"].update(start_tool_position=[-0.3, -0.4, 0.1]),
+                       "task.start_tool_position", "no feasible start configuration")
+    expect_setup_error(paper_dict, lambda d: d["task"].update(start_tool_position=[0.3, -0.1, 0.1]),
+                       "task.start_tool_position", "no feasible start configuration")
+
+
+def test_target_off_the_surface_is_refused_beyond_the_tolerance(paper_dict):
+    msg = expect_setup_error(paper_dict, lambda d: d["task"].update(target=[0.49, -0.6, 0.13]), "task.target",
+                             "(0.49, -0.6, 0.13)", "0.409 m from the surface",
+                             f"within {setup_checks.TARGET_TOLERANCE:g} m of the surface")
+    assert "closest surface point" in msg
+    # Within the tolerance the target's closest surface point is used (documented projection).
+    s = load_scenario("paper")
+    surface = surfctl.simulation.build_surface(s.surface)
+    on = surface.project(list(s.task.target))
+    off = [float(x) for x in (surface.point(*on.params) + 0.05 * surface.normal(*on.params))]
+    sim_on = surfctl.Simulation(s)
+    sim_off = surfctl.Simulation(load_modified(paper_dict, lambda d: d["task"].update(target=off)))
+    assert sim_off.target.params == pytest.approx(sim_on.target.params, abs=1e-6)
+
+
+def test_target_unreachable(paper_dict):
+    # On the surface but on its far side (the base stands at y = -0.8): no feasible pressing configuration.
+    expect_setup_error(paper_dict, lambda d: d["task"].update(target=[0.0, 0.25, 0.0]), "task.target",
+                       "(0.0, 0.25, 0.0)", "no feasible target configuration")
+
+
+def test_path_through_a_surface_region(paper_dict):
+    expect_setup_error(paper_dict, lambda d: d["task"]["path"].update(radii_s1s2=[0.6, 0.3]), "task.path",
+                       "enters surface region 0", "re-plan the path")
+
+
+def test_path_that_cannot_be_time_scaled_under_the_velocity_limits(paper_dict):
+    # Without the check the lifting would try to sample ~1e7 s at 400 Hz (a hang / MemoryError).
+    msg = expect_setup_error(paper_dict, lambda d: d["robot"].update(velocity_limits=[1e-6] * 7), "task.path",
+                             "cannot be time-scaled under the velocity limits", "alpha = 0.5",
+                             f"expected at most {setup_checks.MAX_PATH_DURATION:g} s")
+    assert "needs T = " in msg
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(min_duration=1e5), "task.path.min_duration",
+                 "100000", "at most 3600")
+
+
+def test_path_duration_estimate_matches_the_lifting():
+    sim = surfctl.Simulation(load_scenario("paper"))
+    T = setup_checks.path_duration_estimate(sim.scenario, sim.model, sim.lifted.q_nodes, sim.lifted.u_nodes)
+    assert T == pytest.approx(sim.lifted.duration, rel=2e-3)
+
+
+def test_obstacles_overlapping_the_surface_or_the_robot_base(paper_dict):
+    expect_setup_error(paper_dict, lambda d: d["obstacles"][0].update(center=[0.5, -0.2, 0.1]), "obstacles[0]",
+                       "(0.5, -0.2, 0.1)", "overlaps the surface", "expected an obstacle clear of the surface")
+    # Entirely inside the solid ellipsoid.
+    expect_setup_error(paper_dict, lambda d: d["obstacles"][0].update(center=[0.0, 0.0, 0.0]), "obstacles[0]",
+                       "overlaps the surface")
+    # Containing the base origin, or only touching the base link's collision spheres.
+    expect_setup_error(paper_dict, lambda d: d["obstacles"][1].update(center=[0.0, -0.8, -0.5]), "obstacles[1]",
+                       "contains the robot base 'base_link'", "expected an obstacle clear of the robot base")
+    expect_setup_error(paper_dict, lambda d: d["obstacles"][1].update(center=[0.0, -0.8, -0.25],
+                                                                      semi_axes=[0.05] * 3),
+                       "obstacles[1]", "overlaps the robot base", "base_link/",
+                       "expected an obstacle clear of the robot base")
+
+
+def test_base_inside_the_surface(paper_dict):
+    expect_setup_error(paper_dict, lambda d: d["robot"].update(base_position=[0.0, -0.1, -0.2]),
+                       "robot.base_position", "(0, -0.1, -0.2)", "overlaps the surface",
+                       "expected a base clear of the surface")
+
+
+def test_obstacle_through_a_plane_patch(paper_dict):
+    def plane(center):
+        def edit(d):
+            d["surface"] = {"type": "plane", "position": [0.3, -0.3, -0.6], "half_extents": [0.2, 0.2],
+                            "stiffness": 100.0}
+            d["obstacles"] = [{"center": center, "semi_axes": [0.05, 0.05, 0.05]}]
+        return edit
+
+    def check(center):
+        s = load_modified(paper_dict, plane(center))
+        model = surfctl.simulation.build_model(s)
+        surface = surfctl.simulation.build_surface(s.surface)
+        setup_checks.check_obstacles(s, model, surface, surfctl.simulation.build_scene(s, model, surface))
+
+    with pytest.raises(ScenarioError) as info:
+        check([0.3, -0.3, -0.58])
+    assert info.value.field == "obstacles[0]" and "overlaps the surface" in str(info.value)
+    check([0.3, -0.3, -0.8])  # under the patch, clear of it: fine
+    check([0.6, -0.3, -0.6])  # beside the patch, in its plane: fine
+
+
+def test_run_lengths_are_bounded(paper_dict):
+    expect_error(paper_dict, lambda d: d["task"].update(approach_timeout=1e9), "task.approach_timeout", "1e+09",
+                 "control steps", "expected at most 10,000,000")
+    expect_error(paper_dict, lambda d: d.setdefault("simulation", {}).update(max_duration=1e9),
+                 "simulation.max_duration", "expected at most 10,000,000")
+
+
+URDF_LINK = ('<link name="{0}"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" '
+             'ixz="0" iyz="0"/></inertial></link>')
+URDF_JOINT = ('<joint name="{0}" type="revolute"><parent link="{1}"/><child link="{2}"/><origin xyz="0 0 0.2"/>'
+              '<axis xyz="0 1 0"/><limit lower="-2" upper="2" velocity="1" effort="10"/>{3}</joint>')
+
+
+def _urdf(tmp_path, name, links, joints):
+    text = f'<robot name="{name}">' + "".join(URDF_LINK.format(n) for n in links) + "".join(
+        URDF_JOINT.format(*j) for j in joints) + "</robot>"
+    path = tmp_path / f"{name}.urdf"
+    path.write_text(text)
+    return str(path)
+
+
+def test_urdf_that_is_not_a_serial_chain(paper_dict, tmp_path):
+    def robot(urdf, base="base", tool="tool"):
+        return lambda d: d["robot"].update(urdf=urdf, base_link=base, tool_link=tool)
+    mimic = _urdf(tmp_path, "mimic", ["base", "a", "tool"],
+                  [("j1", "base", "a", ""), ("j2", "a", "tool", '<mimic joint="j1"/>')])
+    expect_error(paper_dict, robot(mimic), "robot.urdf", "joint 'j2' mimics joint 'j1'",
+                 "expected independently actuated joints")
+    two_parents = _urdf(tmp_path, "dag", ["base", "a", "tool"],
+                        [("j1", "base", "a", ""), ("j2", "a", "tool", ""), ("j3", "base", "tool", "")])
+    expect_error(paper_dict, robot(two_parents), "robot.urdf", "link 'tool' is the child of two joints",
+                 "expected a tree")
+    tree = _urdf(tmp_path, "tree", ["base", "a", "tool", "b"],
+                 [("j1", "base", "a", ""), ("j2", "a", "tool", ""), ("jb", "a", "b", "")])
+    expect_error(paper_dict, robot(tree, base="b"), "robot.tool_link", "is not below base link 'b'")
+
+
+def test_cli_check_reports_set_up_errors(paper_dict, tmp_path, capsys):
+    from surfctl.cli import main
+
+    text = surfctl.data_path("paper.toml").read_text()
+    bad_path = tmp_path / "slow.toml"
+    bad_path.write_text(text.replace('tip_radius = 0.005', 'tip_radius = 0.005\nvelocity_limits = '
+                                     '[1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6]', 1))
+    assert main(["check", str(bad_path)]) == 2
+    err = capsys.readouterr().err
+    assert "task.path" in err and "cannot be time-scaled" in err
+    far = tmp_path / "far.toml"
+    far.write_text(text.replace("target = [0.49, -0.16, 0.13]", "target = [0.49, -0.6, 0.13]"))
+    assert main(["check", str(far)]) == 2
+    assert "task.target" in capsys.readouterr().err

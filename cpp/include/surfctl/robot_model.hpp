@@ -104,6 +104,10 @@ class RobotModel {
   bool hasDynamics() const;
   /// Total mass of the moving links (kg).
   double movingMass() const;
+  /// Multiply every link's mass and inertia by `factor` (COMs unchanged): a model of the
+  /// same arm that is `factor` times heavier, e.g. the plant of a model-mismatch test
+  /// (docs/robustness.md). Throws std::invalid_argument unless factor is finite > 0.
+  void scaleMasses(double factor);
 
   // ---------------------------------------------------------------- placement
   void setBasePlacement(const Eigen::Isometry3d& world_T_base);

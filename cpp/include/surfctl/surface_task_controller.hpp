@@ -26,6 +26,12 @@ struct TaskPlan {
   double stabilize_duration = 4.0;        ///< s of point stabilization in mode B
   std::shared_ptr<const JointTrajectory> path;  ///< tracking reference, starting at q_target (optional)
   double track_settle = 1.0;              ///< s after the path's end before Done
+  /// Times the path is tracked back to back (≥ 1). A path that ends where it starts in
+  /// joint space is repeated; any other is run back and forth (odd laps reversed in time),
+  /// so every lap starts at rest where the last one ended.
+  int path_laps = 1;
+  /// Seconds in the Track phase before the settle: path_laps × the path's duration (0 without a path).
+  double trackDuration() const;
   void validate(int dof) const;
 };
 
@@ -78,6 +84,7 @@ class SurfaceTaskController {
   ModeSwitch modes_;
   TaskDiagnostics diag_;
   double phase_start_ = 0.0;
+  bool path_closed_ = false;  // the path ends where it starts (joint space): laps repeat it
 };
 
 }  // namespace surfctl

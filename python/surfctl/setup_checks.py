@@ -1,0 +1,276 @@
+"""Checks of a scenario that need the robot model and the geometry together (docs/bad-input.md).
+
+:class:`surfctl.Simulation` runs them when it is set up (:func:`check_scene_setup` before
+the start and target IK, :func:`check_reference_setup` after them, before the path
+lifting), so a scenario built in code with ``dataclasses.replace`` is
+checked as well as one read from a file; :func:`check_run_length` also runs when a file is
+loaded. Every failure is a :class:`ScenarioError` naming the TOML field, the value and
+what was expected:
+
+* ``task.target`` more than :data:`TARGET_TOLERANCE` from the surface;
+* ``obstacles[i]`` overlapping the surface or the robot base;
+* ``robot.base_position`` with the base inside the surface;
+* ``task.start_joints`` (or ``task.start_tool_position``) whose start configuration puts a body sphere or the tip inside an
+  obstacle, a body sphere inside the surface, the tip inside a surface region, or the tip
+  on or behind the surface;
+* ``task.path`` whose time scaling under α·u_max needs more than
+  :data:`MAX_PATH_DURATION`;
+* run lengths (``task.*`` durations, ``simulation.max_duration``) that would need more
+  than :data:`MAX_RUN_STEPS` control steps (the log is pre-allocated).
+"""
+from __future__ import annotations
+
+import math
+import re
+from typing import TYPE_CHECKING, Optional, Sequence
+
+import numpy as np
+
+from . import _core
+from .scenario import ScenarioError
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .scenario import Scenario
+
+__all__ = ["TARGET_TOLERANCE", "MAX_PATH_DURATION", "MAX_RUN_STEPS", "check_run_length", "check_target",
+           "check_obstacles", "check_start", "check_scene", "check_path_time_scaling", "check_scene_setup",
+           "check_reference_setup", "check_setup"]
+
+#: m: the target's distance to the surface above which it is refused (below, its closest
+#: surface point is the target).
+TARGET_TOLERANCE = 0.1
+#: s: the longest path duration the time scaling may produce (1.44 M samples at 400 Hz).
+MAX_PATH_DURATION = 3600.0
+#: control steps: the longest run whose log may be pre-allocated (~4.8 GB for 7 joints).
+MAX_RUN_STEPS = 10_000_000
+
+
+def _vec(v: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{float(x):.4g}" for x in v) + ")"
+
+
+# --------------------------------------------------------------------------- scenario only
+def check_run_length(s: "Scenario") -> None:
+    """The run's step count (its pre-allocated log) and the path's minimum duration are bounded."""
+    src, T = s.source, s.plant.period
+    if s.task.path.type != "none" and s.task.path.min_duration > MAX_PATH_DURATION:
+        raise ScenarioError("task.path.min_duration", f"got {s.task.path.min_duration:g} s, expected at most "
+                            f"{MAX_PATH_DURATION:g} s", src)
+    if s.simulation.max_duration is not None:
+        steps = s.simulation.max_duration / T
+        if steps > MAX_RUN_STEPS:
+            raise ScenarioError("simulation.max_duration", f"got {s.simulation.max_duration:g} s: {steps:.4g} control "
+                                f"steps of {T:g} s, expected at most {MAX_RUN_STEPS:,} (the log is pre-allocated)",
+                                src)
+        return
+    parts = {"task.approach_timeout": s.task.approach_timeout, "task.stabilize_duration": s.task.stabilize_duration}
+    if s.task.path.type != "none":
+        parts["task.track_settle"] = s.task.track_settle
+        parts["task.path.min_duration"] = s.task.path.min_duration
+    steps = sum(parts.values()) / T
+    if steps > MAX_RUN_STEPS:
+        field = max(parts, key=parts.get)
+        raise ScenarioError(field, f"got {parts[field]:g} s: the whole task would need {steps:.4g} control steps of "
+                            f"{T:g} s, expected at most {MAX_RUN_STEPS:,} (the log is pre-allocated; set "
+                            "simulation.max_duration to cap the run)", src)
+
+
+# --------------------------------------------------------------------------- geometry
+def check_target(s: "Scenario", surface: _core.Surface) -> None:
+    """The target must lie within TARGET_TOLERANCE of the surface; its closest surface point is used."""
+    pr = surface.project(np.array(s.task.target, dtype=float))
+    d = abs(float(pr.signed_distance))
+    if not d <= TARGET_TOLERANCE:
+        raise ScenarioError("task.target", f"got {_vec(s.task.target)}, which is {d:.4g} m from the surface (closest "
+                            f"surface point {_vec(pr.point)}); expected a point within {TARGET_TOLERANCE:g} m of the "
+                            "surface (its closest surface point is the target)", s.source)
+
+
+def _ellipsoid_samples(shape: _core.Ellipsoid, n1: int = 36, n2: int = 19):
+    for s2 in np.linspace(-math.pi / 2, math.pi / 2, n2):
+        for s1 in np.linspace(-math.pi, math.pi, n1, endpoint=False):
+            yield np.asarray(shape.point(float(s1), float(s2)))
+            if abs(abs(s2) - math.pi / 2) < 1e-12:
+                break  # one sample at a pole
+
+
+def _obstacle_surface_overlap(ob: _core.EllipsoidObstacle, surface: _core.Surface, closed: bool):
+    """(depth, surface point) of a surface point inside the obstacle, or None.
+
+    Candidates: the closest surface points of the obstacle's centre and of a grid on its
+    boundary (a surface crossing the obstacle has such a point inside it). For a closed
+    surface an obstacle entirely inside the solid overlaps too (depth = its deepest
+    boundary sample, point = that sample).
+    """
+    shape = ob.shape
+    samples = [np.asarray(shape.center)] + list(_ellipsoid_samples(shape))
+    worst = None
+    for p in samples:
+        g = np.asarray(surface.project(p).point)
+        c = float(ob.clearance(g, 0.0).value)
+        if c <= 0.0 and (worst is None or c < worst[0]):
+            worst = (c, g)
+    if worst is not None:
+        return -worst[0], worst[1]
+    if closed:
+        d = [(float(surface.signed_distance(p)), p) for p in samples[1:]]
+        inside = [x for x in d if x[0] <= 0.0]
+        if inside:
+            depth, p = min(inside, key=lambda x: x[0])
+            return -depth, p
+    return None
+
+
+def _base_spheres(model: _core.RobotModel, scene: _core.Scene):
+    """Body spheres rigidly attached to the base (links before the first joint)."""
+    first = model.joints[0].link_index
+    return [b for b in scene.body_spheres if b.link < first]
+
+
+def check_obstacles(s: "Scenario", model: _core.RobotModel, surface: _core.Surface, scene: _core.Scene) -> None:
+    """No obstacle overlaps the surface or the robot base; the base is not inside the surface."""
+    src = s.source
+    closed = s.surface.type in ("ellipsoid", "sphere")
+    obstacles = list(scene.obstacles)
+    for i, ob in enumerate(obstacles):
+        hit = _obstacle_surface_overlap(ob, surface, closed)
+        if hit is not None:
+            depth, g = hit
+            o = s.obstacles[i]
+            raise ScenarioError(f"obstacles[{i}]", f"center {_vec(o.center)}, semi_axes {_vec(o.semi_axes)} overlaps "
+                                f"the surface (by {depth:.3g} m at {_vec(g)}); expected an obstacle clear of the "
+                                "surface (the tool must reach the surface around it)", src)
+    base = np.array(s.robot.base_position, dtype=float)
+    for i, ob in enumerate(obstacles):
+        c = float(ob.clearance(base, 0.0).value)
+        if c <= 0.0:
+            raise ScenarioError(f"obstacles[{i}]", f"center {_vec(s.obstacles[i].center)} contains the robot base "
+                                f"{model.base_link!r} at robot.base_position = {_vec(base)}; expected an obstacle "
+                                "clear of the robot base", src)
+    spheres = _base_spheres(model, scene)
+    if not spheres:
+        return
+    base_scene = _core.Scene(surface=surface, obstacles=obstacles, regions=[], body_spheres=spheres,
+                             tip_radius=scene.tip_radius)
+    q = _core.ClearanceQuery(model, base_scene)
+    lower, upper = model.position_limits
+    q_mid = np.where(np.isfinite(lower) & np.isfinite(upper), 0.5 * (np.asarray(lower) + np.asarray(upper)), 0.0)
+    q.evaluate(model, q_mid)  # the base spheres do not move with q
+    for k in range(len(q)):
+        v = q.value(k)
+        if v > 0.0:
+            continue
+        what = q.describe(k)
+        m = re.search(r"obstacle (\d+)", what)
+        if q.kind(k) == _core.ClearanceKind.BODY_OBSTACLE and m:
+            i = int(m.group(1))
+            raise ScenarioError(f"obstacles[{i}]", f"center {_vec(s.obstacles[i].center)} overlaps the robot base "
+                                f"({what}: clearance {v:.3g} m); expected an obstacle clear of the robot base", src)
+        raise ScenarioError("robot.base_position", f"got {_vec(base)}: the robot base overlaps the surface ({what}: "
+                            f"clearance {v:.3g} m); expected a base clear of the surface", src)
+
+
+def check_start(s: "Scenario", model: _core.RobotModel, surface: _core.Surface, scene: _core.Scene,
+                q0: Sequence[float], field: str = "task.start_joints") -> None:
+    """The start configuration q0 is collision-free and the tip is outside the surface."""
+    src = s.source
+    q0 = np.asarray(q0, dtype=float)
+    query = _core.ClearanceQuery(model, scene)
+    query.evaluate(model, q0)
+    if len(query):
+        k = int(np.argmin(query.values))
+        v = query.value(k)
+        if v < 0.0:
+            raise ScenarioError(field, f"got {_vec(q0)}: at this start the pair {query.describe(k)} overlaps "
+                                f"(clearance {v:.3g} m); expected a collision-free start (every body sphere and the "
+                                "tip clear of the obstacles, the regions and the surface)", src)
+    tip = np.asarray(model.forward_kinematics(q0))[:3, 3]
+    d = float(surface.signed_distance(tip))
+    r = s.robot.tip_radius
+    if d < r:
+        raise ScenarioError(field, f"got {_vec(q0)}: the tip centre {_vec(tip)} is {d:.3g} m from the surface "
+                            f"(signed; negative = inside/behind it); expected the tip outside the surface, at least "
+                            f"robot.tip_radius = {r:g} m away", src)
+
+
+def check_scene(s: "Scenario", model: _core.RobotModel, surface: _core.Surface,
+                scene: Optional[_core.Scene] = None) -> None:
+    """The run length, the obstacles against the surface and the base, a given start_joints."""
+    from .simulation import build_scene  # local import: simulation imports scenario
+
+    check_run_length(s)
+    if scene is None:
+        scene = build_scene(s, model, surface)
+    check_obstacles(s, model, surface, scene)
+    if s.task.start_joints is not None:
+        check_start(s, model, surface, scene, s.task.start_joints)
+
+
+# --------------------------------------------------------------------------- the path's time scaling
+def _smoothstep_ds(u: np.ndarray) -> np.ndarray:
+    """s'(τ(u)) for the quintic smoothstep s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (as path lifting uses)."""
+    tau = np.linspace(0.0, 1.0, 20001)
+    s = 10 * tau ** 3 - 15 * tau ** 4 + 6 * tau ** 5
+    t = np.interp(np.clip(u, 0.0, 1.0), s, tau)
+    return 30 * t ** 2 - 60 * t ** 3 + 30 * t ** 4
+
+
+def path_duration_estimate(s: "Scenario", model: _core.RobotModel, q_nodes: np.ndarray, u_nodes: np.ndarray) -> float:
+    """T of the time scaling for the lifted nodes: max over nodes and joints of |dq_i/du| s' / (α u_max,i)."""
+    Q = np.asarray(q_nodes, dtype=float)          # (steps + 1) x dof
+    u = np.asarray(u_nodes, dtype=float)
+    dq = np.gradient(Q, u, axis=0, edge_order=2)
+    u_max = np.asarray(model.velocity_limits, dtype=float)
+    ratio = np.abs(dq) * _smoothstep_ds(u)[:, None] / (s.task.path.alpha * u_max[None, :])
+    return max(float(ratio.max()), s.task.path.min_duration)
+
+
+def check_path_time_scaling(sim) -> None:
+    """Refuse a path whose time scaling under α·u_max would last longer than MAX_PATH_DURATION.
+
+    A probe lifting with one time sample (the sample period is set beyond any duration)
+    gives the joint path q(u); T follows from it as in the C++ lifting. A probe that fails
+    is left to the real lifting, which reports its own error (task.path).
+    """
+    from .simulation import build_path  # local import
+
+    s = sim.scenario
+    pl = s.task.path
+    if pl.type == "none":
+        return
+    try:
+        path = build_path(s, np.asarray(sim.target.params))
+        opts = _core.PathLiftingOptions(alpha=pl.alpha, sample_period=1e15, min_duration=0.0,
+                                        steps=min(pl.steps, 200), joint_margin=pl.joint_margin,
+                                        clearance_margin=pl.clearance_margin)
+        probe = _core.lift_path_detailed(sim.model, sim.scene, sim.belt, path, sim.q_target, opts)
+    except (RuntimeError, ValueError):
+        return
+    T = path_duration_estimate(s, sim.model, probe.q_nodes, probe.u_nodes)
+    if not T <= MAX_PATH_DURATION:
+        u_max = np.asarray(sim.model.velocity_limits)
+        raise ScenarioError("task.path", f"the path cannot be time-scaled under the velocity limits: with alpha = "
+                            f"{pl.alpha:g} and u_max = {_vec(u_max)} rad/s it needs T = {T:.4g} s, expected at most "
+                            f"{MAX_PATH_DURATION:g} s (raise robot.velocity_limits or task.path.alpha, or shorten the "
+                            "path)", s.source)
+
+
+def check_scene_setup(sim) -> None:
+    """Simulation.__init__, before the start and target IK: the target, obstacles, base and a given start."""
+    s = sim.scenario
+    check_target(s, sim.surface)
+    check_scene(s, sim.model, sim.surface, sim.scene)
+
+
+def check_reference_setup(sim) -> None:
+    """Simulation.__init__, after the target IK and before the path lifting: the start IK's result, the path."""
+    s = sim.scenario
+    if s.task.start_joints is None:
+        check_start(s, sim.model, sim.surface, sim.scene, sim.q0, field="task.start_tool_position")
+    check_path_time_scaling(sim)
+
+
+def check_setup(sim) -> None:
+    """Both set-up checks (for a Simulation-like object with model, surface, scene, q0, target, ...)."""
+    check_scene_setup(sim)
+    check_reference_setup(sim)
