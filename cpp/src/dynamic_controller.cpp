@@ -92,8 +92,10 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
   qdm_ = q_d - eps * qd_d + (0.5 * eps * eps) * qdd_d;  // q_d(t − ε)
   qdp_d_ = qd_d + eps * qdd_d;
   qdm_d_ = qd_d - eps * qdd_d;
-  const bool ok_p = kin_.field(mode, qp_, qdp_, qdp_d_, fp_);
-  const bool ok_m = kin_.field(mode, qm_, qdm_, qdm_d_, fm_);
+  // Only f matters at the two shifted points: their clearance queries skip the
+  // body-sphere groups that are certainly out of the obstacles' reach (same f).
+  const bool ok_p = kin_.field(mode, qp_, qdp_, qdp_d_, fp_, true);
+  const bool ok_m = kin_.field(mode, qm_, qdm_, qdm_d_, fm_, true);
   // Nominal field, saturation and navigation values at (z, t).
   const KinematicOutput& k = kin_.compute(mode, q, q_d, qd_d);
   d.status = k.status;

@@ -83,8 +83,9 @@ void KinematicController::validateReference(const Eigen::Ref<const Eigen::Vector
 
 bool KinematicController::field(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
                                 const Eigen::Ref<const Eigen::VectorXd>& q_d,
-                                const Eigen::Ref<const Eigen::VectorXd>& qd_d, Eigen::Ref<Eigen::VectorXd> f) {
-  const NavigationEvaluation& e = nav_.evaluate(mode, q, q_d, qd_d);
+                                const Eigen::Ref<const Eigen::VectorXd>& qd_d, Eigen::Ref<Eigen::VectorXd> f,
+                                bool field_only) {
+  const NavigationEvaluation& e = nav_.evaluate(mode, q, q_d, qd_d, field_only);
   if (!e.valid) {
     f.setZero();
     return false;

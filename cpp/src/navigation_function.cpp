@@ -163,7 +163,8 @@ void NavigationFunction::singularityFactor() {
 
 const NavigationEvaluation& NavigationFunction::evaluate(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
                                                          const Eigen::Ref<const Eigen::VectorXd>& q_d,
-                                                         const Eigen::Ref<const Eigen::VectorXd>& qd_d) {
+                                                         const Eigen::Ref<const Eigen::VectorXd>& qd_d,
+                                                         bool field_only) {
   const int n = model_.dof();
   NavigationEvaluation& e = eval_;
   e.valid = true;
@@ -251,7 +252,11 @@ const NavigationEvaluation& NavigationFunction::evaluate(NavigationMode mode, co
 
   // ---- β_O: one squashed factor per clearance pair nearer than the influence distance.
   const double d = params_.obstacle_influence;
-  clearance_.evaluate(model_, d);
+  if (field_only) {
+    clearance_.evaluateNear(model_, d);
+  } else {
+    clearance_.evaluate(model_, d);
+  }
   e.min_clearance = clearance_.minValue();
   e.min_clearance_pair = clearance_.argmin();
   e.beta_obstacle_min = 1.0;

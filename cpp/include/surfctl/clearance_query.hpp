@@ -38,6 +38,16 @@ class ClearanceQuery {
 
   /// Evaluate every pair at the model's last updateKinematics(). Allocation-free.
   void evaluate(const RobotModel& model, double cutoff = std::numeric_limits<double>::infinity());
+  /// Like evaluate(), for callers that only need the pairs below `cutoff` (a navigation
+  /// field's value and gradient): body spheres are grouped (a few consecutive spheres of
+  /// one link, with a bounding sphere), and a group whose bounding sphere's lower bound
+  /// (Surface::signedDistanceLowerBound, 1-Lipschitz) exceeds cutoff + its radius is
+  /// skipped against that obstacle or surface — every pair in it would have been left
+  /// unrefined by evaluate(). Skipped pairs get value +inf (not their lower bound),
+  /// exact() false and a zero gradient; every other pair gets exactly what evaluate()
+  /// gives it, so value(i) and gradient(i) agree with evaluate() for every pair whose
+  /// value is ≤ cutoff, and minValue() does whenever it is ≤ cutoff. Allocation-free.
+  void evaluateNear(const RobotModel& model, double cutoff);
 
   int size() const { return static_cast<int>(pairs_.size()); }
   const ClearancePair& pair(int i) const { return pairs_[static_cast<std::size_t>(i)]; }
@@ -56,6 +66,17 @@ class ClearanceQuery {
 
  private:
   void addGradient(const RobotModel& model, int i, int link, const Eigen::Vector3d& p, const Eigen::Vector3d& grad_p);
+  void evaluatePair(const RobotModel& model, int i, const Eigen::Vector3d& p, double cutoff, double& best);
+  void zeroGradient(int i);
+
+  // A group of consecutive body spheres on one link, with a bounding sphere (link frame)
+  // that contains every sphere of the group: evaluateNear's broad phase.
+  struct SphereGroup {
+    int link = 0;
+    int first = 0, count = 0;  ///< body sphere indices [first, first + count)
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    double radius = 0.0;
+  };
 
   Scene scene_;
   std::vector<ClearancePair> pairs_;
@@ -64,6 +85,11 @@ class ClearanceQuery {
   std::vector<char> exact_;
   Eigen::MatrixXd gradients_;
   std::vector<Eigen::Vector3d> sphere_world_;
+  std::vector<char> grad_zero_;          ///< gradient column i is known to be all zero
+  std::vector<int> sphere_first_pair_;   ///< first pair of body sphere s (its pairs are consecutive)
+  std::vector<int> sphere_pair_count_;
+  std::vector<SphereGroup> groups_;
+  std::vector<char> group_far_;          ///< [group × (obstacles + 1)]: skipped against that target
   int tool_link_ = 0;
   int argmin_ = -1;
 };

@@ -80,9 +80,11 @@ class KinematicController {
 
   /// The unsaturated field f(z, t) only, into `f` (and the navigation evaluation behind it).
   /// Returns false when the state is invalid (f is then zero). Allocation-free.
+  /// `field_only`: see NavigationFunction::evaluate (same f, cheaper clearances, the
+  /// evaluation's min_clearance covers only the pairs within reach).
   bool field(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
              const Eigen::Ref<const Eigen::VectorXd>& q_d, const Eigen::Ref<const Eigen::VectorXd>& qd_d,
-             Eigen::Ref<Eigen::VectorXd> f);
+             Eigen::Ref<Eigen::VectorXd> f, bool field_only = false);
 
   /// The output of the last compute().
   const KinematicOutput& last() const { return out_; }

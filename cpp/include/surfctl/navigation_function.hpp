@@ -90,9 +90,15 @@ class NavigationFunction {
 
   /// Evaluate V, ∇_z V and ∂V/∂t at q for the destination q_d moving at qd_d.
   /// Sizes must be dof (checked by assertion only: hot path). Allocation-free.
+  /// `field_only`: the caller needs the field (V, ∇V, ∂V/∂t, φ, the factors, validity)
+  /// but not the clearance bookkeeping: the clearance query skips body-sphere groups
+  /// that are certainly beyond the obstacle influence distance
+  /// (ClearanceQuery::evaluateNear), which leaves every factor and so the field bit for
+  /// bit as it is, while min_clearance then covers only the evaluated pairs (+inf if
+  /// none was within reach) and clearances() reports +inf for the skipped ones.
   const NavigationEvaluation& evaluate(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
                                        const Eigen::Ref<const Eigen::VectorXd>& q_d,
-                                       const Eigen::Ref<const Eigen::VectorXd>& qd_d);
+                                       const Eigen::Ref<const Eigen::VectorXd>& qd_d, bool field_only = false);
 
   const NavigationEvaluation& last() const { return eval_; }
   const NavigationParams& params() const { return params_; }
