@@ -94,6 +94,24 @@ struct OdePlant::Impl {
   std::vector<dGeomID> obstacle_geoms;
   std::vector<dGeomID> sphere_geoms;
   std::vector<CollisionPair> pairs;
+  // Broad phase (identical outcome: it only skips pairs that dCollide or the centre
+  // distance test would reject). Body spheres in groups of ≤ 4 consecutive spheres of one
+  // body, each with a bounding sphere in the body frame (world frame for the base).
+  struct SphereGroup {
+    int body = -1;
+    int first = 0, count = 0;
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    double radius = 0.0;
+  };
+  std::vector<SphereGroup> groups;
+  std::vector<int> sphere_group;
+  std::vector<Eigen::Vector3d> group_world;  // this sub-step
+  std::vector<char> group_far;               // [group × (obstacles + 1)]: beyond reach of that target
+  std::vector<int> near_groups;              // [group × groups]: the groups gk > g whose bounds overlap g's
+  std::vector<int> near_count;
+  std::vector<int> env_pair;                 // [sphere × (obstacles + 1)] → pair index, −1 none
+  std::vector<int> self_pair;                // [sphere × spheres] → pair index (i < k), −1 none
+  std::size_t n_tip_pairs = 0;
   std::vector<dJointFeedback> feedback;  // one per pair
   std::vector<char> pair_touched;        // in this period
   dJointID working_joint = nullptr;      // the tip–surface contact of this sub-step
@@ -366,6 +384,7 @@ struct OdePlant::Impl {
                                       static_cast<int>(i_first ? k : i), spheres[i].radius + spheres[k].radius});
       }
     }
+    buildBroadPhase(sphere_body);
     feedback.assign(pairs.size(), dJointFeedback{});
     pair_touched.assign(pairs.size(), 0);
     events.assign(pairs.size() + 1, PlantEvent{});
@@ -379,6 +398,54 @@ struct OdePlant::Impl {
     quick_seed = 0x5eed5eedul ^ static_cast<unsigned long>(opt.noise_seed);
     warmUp();
     setState(zero, zero);
+  }
+
+  void buildBroadPhase(const std::vector<int>& sphere_body) {
+    const std::size_t n_s = spheres.size(), n_t = obstacles.size() + 1;
+    n_tip_pairs = 1 + obstacle_geoms.size();
+    env_pair.assign(n_s * n_t, -1);
+    self_pair.assign(n_s * n_s, -1);
+    for (std::size_t p = n_tip_pairs; p < pairs.size(); ++p) {
+      const CollisionPair& pr = pairs[p];
+      const auto a = static_cast<std::size_t>(pr.body_sphere);
+      if (pr.type == PlantEventType::LinkLinkCollision) {
+        const auto b = static_cast<std::size_t>(pr.other);
+        self_pair[std::min(a, b) * n_s + std::max(a, b)] = static_cast<int>(p);
+      } else {
+        const std::size_t t = pr.other < 0 ? n_t - 1 : static_cast<std::size_t>(pr.other);
+        env_pair[a * n_t + t] = static_cast<int>(p);
+      }
+    }
+    sphere_group.assign(n_s, 0);
+    constexpr int kGroupSize = 4;
+    for (std::size_t i = 0; i < n_s;) {
+      SphereGroup g;
+      g.body = sphere_body[i];
+      g.first = static_cast<int>(i);
+      std::vector<Eigen::Vector3d> c;  // construction only
+      while (i < n_s && g.count < kGroupSize && sphere_body[i] == g.body) {
+        c.push_back(g.body >= 0 ? vec(dGeomGetOffsetPosition(sphere_geoms[i])) : vec(dGeomGetPosition(sphere_geoms[i])));
+        sphere_group[i] = static_cast<int>(groups.size());
+        ++g.count;
+        ++i;
+      }
+      Eigen::Vector3d lo = c[0], hi = c[0];
+      for (const Eigen::Vector3d& x : c) {
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+      }
+      g.center = 0.5 * (lo + hi);
+      for (int k = 0; k < g.count; ++k) {
+        g.radius = std::max(g.radius, (c[static_cast<std::size_t>(k)] - g.center).norm() +
+                                          spheres[static_cast<std::size_t>(g.first + k)].radius);
+      }
+      g.radius = g.radius * (1.0 + 1e-12) + 1e-9;  // the rounding of the centres, here and in ODE
+      groups.push_back(g);
+    }
+    group_world.assign(groups.size(), Eigen::Vector3d::Zero());
+    group_far.assign(groups.size() * n_t, 0);
+    near_groups.assign(groups.size() * groups.size(), 0);
+    near_count.assign(groups.size(), 0);
   }
 
   /// One throw-away step with a contact joint on every pair at once: ODE allocates its
@@ -493,36 +560,90 @@ struct OdePlant::Impl {
     ++total_events;
   }
 
+  void collidePair(std::size_t p, int substep, dContact& contact) {
+    const CollisionPair& pair = pairs[p];
+    if (pair.reach > 0.0) {
+      // Self-collision pairs are ~2400 of the PA10's pairs and nearly all far apart:
+      // a centre distance test is enough to skip them (the same test dCollide would make).
+      const dReal* pa = dGeomGetPosition(pair.a);
+      const dReal* pb = dGeomGetPosition(pair.b);
+      const double dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
+      if (dx * dx + dy * dy + dz * dz > pair.reach * pair.reach) return;
+    }
+    if (dCollide(pair.a, pair.b, 1, &contact.geom, sizeof(dContact)) < 1) return;
+    contact.surface = dSurfaceParameters{};
+    contact.surface.mode = dContactSoftERP | dContactSoftCFM;
+    if (opt.friction > 0.0) contact.surface.mode |= dContactApprox1;
+    contact.surface.mu = opt.friction;
+    contact.surface.soft_erp = soft.erp;
+    contact.surface.soft_cfm = soft.cfm;
+    contact.fdir1[0] = contact.fdir1[1] = contact.fdir1[2] = contact.fdir1[3] = 0.0;
+    const dJointID cj = dJointCreateContact(world, contact_group, &contact);
+    dJointAttach(cj, dGeomGetBody(contact.geom.g1), dGeomGetBody(contact.geom.g2));
+    if (pair.working) {
+      dJointSetFeedback(cj, &feedback[p]);
+      working_joint = cj;
+      working_normal = vec(contact.geom.normal);  // into the tip: the outward surface normal
+    } else if (!pair_touched[p]) {
+      pair_touched[p] = 1;
+      addEvent(pair.type, substep, pair.body_sphere, pair.other, contact.geom.depth);
+    }
+  }
+
+  // Every pair in the fixed order of `pairs` (so contacts, and hence the LCP, and events
+  // come out in the same order), minus those the group bounds prove apart: a sphere
+  // inside a group's bounding sphere has σ − r ≥ L(group centre) − R_group (L, the
+  // surface's lower bound, is 1-Lipschitz), so L > R_group means the collider's own test
+  // L(centre) > r rejects it; likewise two disjoint group bounds mean every sphere pair
+  // between them fails the centre distance test.
   void collide(int substep) {
     working_joint = nullptr;
     dContact contact;
-    for (std::size_t p = 0; p < pairs.size(); ++p) {
-      const CollisionPair& pair = pairs[p];
-      if (pair.reach > 0.0) {
-        // Self-collision pairs are ~2400 of the PA10's pairs and nearly all far apart:
-        // a centre distance test is enough to skip them (the same test dCollide would make).
-        const dReal* pa = dGeomGetPosition(pair.a);
-        const dReal* pb = dGeomGetPosition(pair.b);
-        const double dx = pa[0] - pb[0], dy = pa[1] - pb[1], dz = pa[2] - pb[2];
-        if (dx * dx + dy * dy + dz * dz > pair.reach * pair.reach) continue;
+    for (std::size_t p = 0; p < n_tip_pairs; ++p) collidePair(p, substep, contact);
+
+    const std::size_t n_g = groups.size(), n_s = spheres.size(), n_t = obstacles.size() + 1;
+    for (std::size_t g = 0; g < n_g; ++g) {
+      const SphereGroup& gr = groups[g];
+      if (gr.body < 0) {
+        group_world[g] = gr.center;
+        continue;
       }
-      if (dCollide(pair.a, pair.b, 1, &contact.geom, sizeof(dContact)) < 1) continue;
-      contact.surface = dSurfaceParameters{};
-      contact.surface.mode = dContactSoftERP | dContactSoftCFM;
-      if (opt.friction > 0.0) contact.surface.mode |= dContactApprox1;
-      contact.surface.mu = opt.friction;
-      contact.surface.soft_erp = soft.erp;
-      contact.surface.soft_cfm = soft.cfm;
-      contact.fdir1[0] = contact.fdir1[1] = contact.fdir1[2] = contact.fdir1[3] = 0.0;
-      const dJointID cj = dJointCreateContact(world, contact_group, &contact);
-      dJointAttach(cj, dGeomGetBody(contact.geom.g1), dGeomGetBody(contact.geom.g2));
-      if (pair.working) {
-        dJointSetFeedback(cj, &feedback[p]);
-        working_joint = cj;
-        working_normal = vec(contact.geom.normal);  // into the tip: the outward surface normal
-      } else if (!pair_touched[p]) {
-        pair_touched[p] = 1;
-        addEvent(pair.type, substep, pair.body_sphere, pair.other, contact.geom.depth);
+      const dBodyID b = bodies[static_cast<std::size_t>(gr.body)];
+      const dReal* pos = dBodyGetPosition(b);
+      const dReal* R = dBodyGetRotation(b);  // 3×4, row-major
+      const Eigen::Vector3d& c = gr.center;
+      group_world[g] = Eigen::Vector3d(pos[0] + R[0] * c[0] + R[1] * c[1] + R[2] * c[2],
+                                       pos[1] + R[4] * c[0] + R[5] * c[1] + R[6] * c[2],
+                                       pos[2] + R[8] * c[0] + R[9] * c[1] + R[10] * c[2]);
+      char* far = &group_far[g * n_t];
+      for (std::size_t t = 0; t + 1 < n_t; ++t) far[t] = obstacles[t]->signedDistanceLowerBound(group_world[g]) > gr.radius;
+      far[n_t - 1] = surface->signedDistanceLowerBound(group_world[g]) > gr.radius;
+    }
+    // Body spheres against the obstacles and the surface.
+    for (std::size_t i = 0; i < n_s; ++i) {
+      const char* far = &group_far[static_cast<std::size_t>(sphere_group[i]) * n_t];
+      const int* row = &env_pair[i * n_t];
+      for (std::size_t t = 0; t < n_t; ++t) {
+        if (row[t] >= 0 && !far[t]) collidePair(static_cast<std::size_t>(row[t]), substep, contact);
+      }
+    }
+    // Body sphere against body sphere.
+    for (std::size_t g = 0; g < n_g; ++g) {
+      int count = 0;
+      for (std::size_t k = g + 1; k < n_g; ++k) {
+        const double reach = groups[g].radius + groups[k].radius;
+        if (!((group_world[g] - group_world[k]).squaredNorm() > reach * reach)) near_groups[g * n_g + static_cast<std::size_t>(count++)] = static_cast<int>(k);
+      }
+      near_count[g] = count;
+    }
+    for (std::size_t i = 0; i < n_s; ++i) {
+      const auto g = static_cast<std::size_t>(sphere_group[i]);
+      const int* row = &self_pair[i * n_s];
+      for (int m = 0; m < near_count[g]; ++m) {
+        const SphereGroup& other = groups[static_cast<std::size_t>(near_groups[g * n_g + static_cast<std::size_t>(m)])];
+        for (int k = other.first; k < other.first + other.count; ++k) {
+          if (row[k] >= 0) collidePair(static_cast<std::size_t>(row[k]), substep, contact);
+        }
       }
     }
   }
