@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
+from .faults import FaultSpec, ForceMonitorSpec, parse_faults, parse_force_monitor
+
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover - Python < 3.11
@@ -115,6 +117,7 @@ class PathSpec:
     steps: int = 1000                        #: intervals of the lifting grid
     joint_margin: float = 0.1                #: rad, required along the reference
     clearance_margin: float = 0.02           #: m, required along the reference
+    laps: int = 1                            #: laps tracked back to back (an open joint path: back and forth)
 
 
 @dataclass(frozen=True)
@@ -179,6 +182,7 @@ class SensorSpec:
 class SimulationSpec:
     max_duration: Optional[float] = None     #: s, cap on the simulated time (None: the whole task)
     stop_on_collision: bool = True
+    log_every: int = 1                       #: log one row every n control periods
 
 
 @dataclass(frozen=True)
@@ -193,6 +197,8 @@ class Scenario:
     plant: PlantSpec = field(default_factory=PlantSpec)
     sensor: SensorSpec = field(default_factory=SensorSpec)
     simulation: SimulationSpec = field(default_factory=SimulationSpec)
+    faults: FaultSpec = field(default_factory=FaultSpec)  #: faults.py; none by default
+    force_monitor: ForceMonitorSpec = field(default_factory=ForceMonitorSpec)
     source: Optional[str] = None             #: the file it was read from
     description: str = ""
 
@@ -481,7 +487,7 @@ _PATH_KEYS = {
     "raster": ("corner_s1s2", "width_s1", "height_s2", "passes", "start_at_target"),
     "none": (),
 }
-_LIFT_KEYS = ("alpha", "min_duration", "steps", "joint_margin", "clearance_margin")
+_LIFT_KEYS = ("alpha", "min_duration", "steps", "joint_margin", "clearance_margin", "laps")
 
 
 def _parse_path(data: Any, source: Optional[str]) -> PathSpec:
@@ -497,7 +503,8 @@ def _parse_path(data: Any, source: Optional[str]) -> PathSpec:
         type=kind, start_at_target=t.get("start_at_target", _boolean, False),
         alpha=t.get("alpha", _positive, d.alpha), min_duration=t.get("min_duration", _non_negative, d.min_duration),
         steps=t.get("steps", _integer, d.steps, 10), joint_margin=t.get("joint_margin", _non_negative, d.joint_margin),
-        clearance_margin=t.get("clearance_margin", _non_negative, d.clearance_margin))
+        clearance_margin=t.get("clearance_margin", _non_negative, d.clearance_margin),
+        laps=t.get("laps", _integer, d.laps, 1))
     if kw["alpha"] > 1.0:
         raise ScenarioError("task.path.alpha", f"got {kw['alpha']}, expected a number in (0, 1]", source)
     if kind == "ellipse":
@@ -608,14 +615,15 @@ def _parse_sensor(data: Any, source: Optional[str]) -> SensorSpec:
 
 
 def _parse_simulation(data: Any, source: Optional[str]) -> SimulationSpec:
-    t = _Table("simulation", data, source, ("max_duration", "stop_on_collision"))
+    t = _Table("simulation", data, source, ("max_duration", "stop_on_collision", "log_every"))
     return SimulationSpec(max_duration=t.get("max_duration", _positive),
-                          stop_on_collision=t.get("stop_on_collision", _boolean, True))
+                          stop_on_collision=t.get("stop_on_collision", _boolean, True),
+                          log_every=t.get("log_every", _integer, 1, 1))
 
 
 # --------------------------------------------------------------------------- whole file
 _TOP_KEYS = ("name", "description", "robot", "surface", "obstacles", "regions", "task", "controller", "plant",
-             "sensor", "simulation")
+             "sensor", "simulation", "faults", "force_monitor")
 
 
 def _check_consistency(s: Scenario) -> None:
@@ -709,6 +717,8 @@ def _parse(data: Dict[str, Any], source: Optional[str], name: str, base_dir: Opt
         plant=_parse_plant(data.get("plant", {}), source),
         sensor=_parse_sensor(data.get("sensor", {}), source),
         simulation=_parse_simulation(data.get("simulation", {}), source),
+        faults=parse_faults(data.get("faults", {}), source),
+        force_monitor=parse_force_monitor(data.get("force_monitor", {}), source),
         source=source,
     )
     _check_consistency(scenario)

@@ -24,6 +24,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 import numpy as np
 
 from . import _core
+from .faults import apply_faults
 from .models import data_path
 from .scenario import ObstacleSpec, Scenario, ScenarioError, SurfaceSpec, rpy_matrix
 
@@ -145,10 +146,12 @@ def build_options(s: Scenario) -> _core.SimulationOptions:
     max_steps = 0
     if s.simulation.max_duration is not None:
         max_steps = max(1, int(math.ceil(s.simulation.max_duration / s.plant.period - 1e-9)))
-    return _core.SimulationOptions(
+    o = _core.SimulationOptions(
         plant=getattr(_core.PlantKind, _PLANTS[s.plant.type]),
         controller=_core.ControllerKind.KINEMATIC if s.controller.type == "kinematic" else _core.ControllerKind.DYNAMIC,
         ode=ode, stop_on_collision=s.simulation.stop_on_collision, max_steps=max_steps)
+    o.log_every = s.simulation.log_every
+    return o
 
 
 def build_path(s: Scenario, target_params: np.ndarray) -> Optional[_core.SurfacePath]:
@@ -169,7 +172,7 @@ def build_path(s: Scenario, target_params: np.ndarray) -> Optional[_core.Surface
 
 # --------------------------------------------------------------------------- the log
 _VECTOR_FIELDS = ("q", "qd", "q_d", "qd_d", "tau")
-_POINT_FIELDS = ("tool", "target", "force")
+_POINT_FIELDS = ("tool", "target", "force", "sensed_force")
 # Measurements of the machine, not of the run: kept out of the deterministic log file.
 _WALL_CLOCK_ARRAYS = ("controller_us",)
 _WALL_CLOCK_META = ("wall_time", "setup_time")
@@ -179,13 +182,20 @@ class Log:
     """The log of a run: numpy arrays with one row per control step, plus metadata.
 
     Arrays (attributes): time (s), step, phase (see PHASE_NAMES), mode (0 = A, 1 = B),
-    status (ControlStatus value), q, qd, q_d, qd_d, tau (steps × dof; rad, rad/s, N·m),
+    status (ControlStatus value), q, qd, q_d, qd_d, tau (steps × dof; rad, rad/s, N·m; tau is
+    the command: torques, or joint rates for the kinematic controller),
     tool, target (steps × 3, m: the tool point and the tool point at q_d), force (steps × 3,
-    N: the force the tool applies to the surface), h (m), penetration (m), normal_force (N),
+    N: the force the tool applies to the surface), sensed_force (steps × 3, N: what the
+    controller was given — differs from force only with sensor faults or sensor noise),
+    force_model_error (N: the force monitor's sensed − K_e·penetration, 0 outside contact
+    phases), h (m), penetration (m), normal_force (N),
     phi, V, xi_norm, min_clearance (m) and min_clearance_pair (pair index, see
     :meth:`pair_name`), min_obstacle_clearance, min_region_clearance,
     min_surface_clearance, min_joint_limit_margin (m / rad), max_velocity_ratio,
     saturated_mask and saturated (steps × dof bool), controller_us (µs, wall time).
+    q, qd, tool, force, normal_force, penetration and the clearance and limit columns are
+    the plant's truth, also under sensor faults. With ``simulation.log_every = n`` a row is
+    every n-th step (``step`` holds the step index).
 
     Metadata (attribute ``meta``): period, dof, pair_names, velocity_limits,
     position_lower/upper, events (list of dicts), contact_step, mode_switch_step,
@@ -375,6 +385,7 @@ class Simulation:
             raise ScenarioError("task.delta", f"got {s.task.delta}: {exc}", s.source) from None
         self.params = build_params(s)
         self.options = build_options(s)
+        apply_faults(self.options, s.faults, s.force_monitor, self.model, s.source)
         from . import setup_checks  # bad input the load cannot see (docs/bad-input.md)
         setup_checks.check_scene_setup(self)
 
@@ -417,7 +428,8 @@ class Simulation:
                 raise ScenarioError("task.path", f"the path cannot be tracked: {exc}", s.source) from None
 
         self.plan = _core.TaskPlan(q_target=self.q_target, approach_timeout=s.task.approach_timeout,
-                                   stabilize_duration=s.task.stabilize_duration, track_settle=s.task.track_settle)
+                                   stabilize_duration=s.task.stabilize_duration, track_settle=s.task.track_settle,
+                                   path_laps=s.task.path.laps)
         if self.lifted is not None:
             self.plan.path = self.lifted.trajectory
         try:
@@ -533,8 +545,9 @@ class Simulation:
         """The log so far: read-only numpy views of the C++ buffers (no copy), plus metadata."""
         sim = self._sim
         arrays: Dict[str, np.ndarray] = {"time": sim.log_array("time")}
-        arrays["step"] = np.arange(len(arrays["time"]), dtype=np.int64)
-        for name in ("phase", "mode", "status", "q", "qd", "q_d", "qd_d", "tau", "tool", "target", "force", "h",
+        arrays["step"] = np.arange(len(arrays["time"]), dtype=np.int64) * self.options.log_every
+        for name in ("phase", "mode", "status", "q", "qd", "q_d", "qd_d", "tau", "tool", "target", "force",
+                     "sensed_force", "force_model_error", "h",
                      "penetration", "normal_force", "phi", "V", "xi_norm", "min_clearance", "min_clearance_pair",
                      "min_obstacle_clearance", "min_region_clearance", "min_surface_clearance",
                      "min_joint_limit_margin", "max_velocity_ratio", "saturated_mask", "controller_us"):

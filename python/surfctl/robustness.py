@@ -1,0 +1,200 @@
+"""Fault and disturbance runs of a scenario (docs/robustness.md).
+
+Each case is the scenario with one :class:`~surfctl.faults.FaultSpec` applied; ``run_case``
+runs it and returns the figures the doc tabulates: the limits (rate ratio, clearances,
+collisions), the force and tracking errors against the *true* plant state, and what the
+supervisors reported (force-monitor events, velocity-limit events, the stop reason).
+
+    python -m surfctl.robustness --out results/robustness      # every case, table + figures
+    python -m surfctl.robustness --case stiffness_x5           # one case
+
+The times below are for the paper scenario (first contact ~2.4 s, tracking 6.4–17.5 s).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import sys
+import time as _time
+from pathlib import Path
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from .faults import FaultSpec, PlantMismatchSpec, PushSpec, SensorFaultSpec
+from .scenario import Scenario, load_scenario
+from .simulation import Simulation
+from .summary import summarize
+
+#: The fault cases, by name: (what it is, the FaultSpec).
+CASES: Dict[str, tuple] = {
+    "nominal": ("no fault", FaultSpec()),
+    "noise_low": ("noise: q 1e-5 rad, qd 1e-3 rad/s, F 0.05 N (σ, white, every period)",
+                  FaultSpec(sensor=SensorFaultSpec(q_noise_std=1e-5, qd_noise_std=1e-3, force_noise_std=0.05))),
+    "noise_high": ("noise: q 1e-4 rad, qd 1e-2 rad/s, F 0.2 N",
+                   FaultSpec(sensor=SensorFaultSpec(q_noise_std=1e-4, qd_noise_std=1e-2, force_noise_std=0.2))),
+    "force_dropout": ("force sensor reads 0 for 50 ms at t = 10 s (tracking)",
+                      FaultSpec(sensor=SensorFaultSpec(force_dropout_start=10.0, force_dropout_duration=0.05))),
+    "force_spikes": ("one-period spikes of 10 N (world +y, into the surface) every 0.5 s from t = 8 s",
+                     FaultSpec(sensor=SensorFaultSpec(force_spike_start=8.0, force_spike_interval=0.5,
+                                                      force_spike=(0.0, 10.0, 0.0)))),
+    "mass_plus20": ("plant link masses and inertias +20 % of the model's",
+                    FaultSpec(plant=PlantMismatchSpec(mass_scale=1.2))),
+    "mass_minus20": ("plant link masses and inertias −20 %", FaultSpec(plant=PlantMismatchSpec(mass_scale=0.8))),
+    "stiffness_x5": ("surface 5× stiffer than the K_e the controller assumes",
+                     FaultSpec(plant=PlantMismatchSpec(stiffness_scale=5.0))),
+    "stiffness_x0.2": ("surface 0.2× as stiff", FaultSpec(plant=PlantMismatchSpec(stiffness_scale=0.2))),
+    "push_tool": ("20 N on the tool, world −y (off the surface), for 0.2 s at t = 12 s (tracking)",
+                  FaultSpec(push=PushSpec(force=(0.0, -20.0, 0.0), start=12.0, duration=0.2))),
+    "push_elbow": ("50 N on link4 (the elbow), world +x, for 0.2 s at t = 12 s",
+                   FaultSpec(push=PushSpec(force=(50.0, 0.0, 0.0), link="link4", start=12.0, duration=0.2))),
+    "surface_in_1cm": ("the surface moved 1 cm towards the robot (world −y), unknown to the controller",
+                       FaultSpec(plant=PlantMismatchSpec(surface_offset=(0.0, -0.01, 0.0)))),
+    "surface_out_1cm": ("the surface moved 1 cm away from the robot (world +y)",
+                        FaultSpec(plant=PlantMismatchSpec(surface_offset=(0.0, 0.01, 0.0)))),
+}
+
+
+def with_faults(scenario: Scenario, faults: FaultSpec) -> Scenario:
+    """The scenario with its [faults] replaced."""
+    return dataclasses.replace(scenario, faults=faults)
+
+
+def _true_tracking_error(log) -> Optional[float]:
+    """Max over the second half of tracking of |tool − target| (m), from the true state."""
+    track = np.flatnonzero(log.phase == 2)
+    if track.size == 0:
+        return None
+    half = track[track.size // 2:]
+    return float(np.max(np.linalg.norm(log.tool[half] - log.target[half], axis=1)))
+
+
+def _force_errors(log, desired: float) -> Dict[str, Optional[float]]:
+    out: Dict[str, Optional[float]] = {}
+    for name, phase in (("stabilize", 1), ("track", 2)):
+        idx = np.flatnonzero(log.phase == phase)
+        if idx.size == 0:
+            out[f"{name}_force_mean"] = out[f"{name}_force_error_max"] = None
+            continue
+        # Skip the first second of stabilization (the landing transient) as the summary does.
+        if phase == 1:
+            idx = idx[log.time[idx] >= log.time[idx[0]] + 1.0] if idx.size > 400 else idx
+        f = log.normal_force[idx]
+        out[f"{name}_force_mean"] = float(np.mean(f))
+        out[f"{name}_force_error_max"] = float(np.max(np.abs(f - desired)))
+    return out
+
+
+def run_case(name: str, scenario: Optional[Scenario] = None, faults: Optional[FaultSpec] = None) -> Dict[str, Any]:
+    """Run one case (by name from CASES, or `faults` on `scenario`) and return its figures and the log."""
+    base = scenario if scenario is not None else load_scenario("paper")
+    spec = faults if faults is not None else CASES[name][1]
+    sim = Simulation(with_faults(base, spec))
+    t0 = _time.perf_counter()
+    log = sim.run()
+    wall = _time.perf_counter() - t0
+    summ = summarize(log, sim.scenario)
+    events = sim.events
+    kinds = [e["type"] for e in events]
+    out: Dict[str, Any] = {
+        "case": name,
+        "finished": sim.finished,
+        "stopped": sim.stopped,
+        "stop_reason": sim.stop_reason,
+        "max_joint_velocity_ratio": float(np.max(log.max_velocity_ratio)),
+        "min_clearance": float(np.min(log.min_clearance)),
+        "min_obstacle_clearance": summ["min_obstacle_clearance"],
+        "min_region_clearance": summ["min_region_clearance"],
+        "min_joint_limit_margin": summ["min_joint_limit_margin"],
+        "collisions": summ["collisions"],
+        "velocity_limit_events": kinds.count("velocity_limit"),
+        "force_mismatch_events": kinds.count("force_mismatch"),
+        "first_force_mismatch_time": next((e["time"] for e in events if e["type"] == "force_mismatch"), None),
+        "track_error_max_second_half": _true_tracking_error(log),
+        "max_abs_force_model_error": float(np.max(np.abs(log.force_model_error))) if len(log) else 0.0,
+        "sim_time": float(log.time[-1]) if len(log) else 0.0,
+        "wall_time": wall,
+    }
+    out.update(_force_errors(log, base.task.desired_force))
+    out["log"] = log
+    return out
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "–"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        if v == 0.0:
+            return "0"
+        return f"{v:.3g}" if abs(v) >= 1e-3 else f"{v:.1e}"
+    return str(v)
+
+
+COLUMNS = ("max_joint_velocity_ratio", "min_clearance", "collisions", "stabilize_force_mean", "track_force_mean",
+           "track_force_error_max", "track_error_max_second_half", "force_mismatch_events", "velocity_limit_events",
+           "stopped")
+HEADERS = ("max q̇/u", "min clearance (m)", "collisions", "stabilize F (N)", "track F (N)", "track |F−F_d| max (N)",
+           "track error (m)", "force_mismatch", "velocity_limit events", "stopped")
+
+
+def markdown_table(results: List[Dict[str, Any]]) -> str:
+    lines = ["| case | " + " | ".join(HEADERS) + " |", "|---" * (len(HEADERS) + 1) + "|"]
+    for r in results:
+        lines.append(f"| {r['case']} | " + " | ".join(_fmt(r[c]) for c in COLUMNS) + " |")
+    return "\n".join(lines)
+
+
+def _figure(results: List[Dict[str, Any]], out: Path, desired: float) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(3, 1, figsize=(10, 10), sharex=True)
+    colors = plt.cm.tab20(np.linspace(0.0, 1.0, 20))
+    for i, r in enumerate(results):
+        log = r["log"]
+        c = colors[(2 * i) % 20 if i < 10 else (2 * i + 1) % 20]
+        axes[0].plot(log.time, log.normal_force, lw=0.8, color=c, label=r["case"])
+        err = np.linalg.norm(log.tool - log.target, axis=1)
+        axes[1].semilogy(log.time, np.maximum(err, 1e-9), lw=0.8, color=c)
+        axes[2].plot(log.time, log.max_velocity_ratio, lw=0.8, color=c)
+    axes[0].axhline(desired, color="k", ls=":", lw=0.8)
+    axes[0].set_ylabel("normal force (N)")
+    axes[0].set_ylim(-0.5, 12)
+    axes[1].set_ylabel("|tool − target| (m)")
+    axes[2].axhline(1.0, color="r", ls=":", lw=0.8)
+    axes[2].set_ylabel("max |q̇_i|/u_max,i")
+    axes[2].set_xlabel("t (s)")
+    axes[0].legend(ncol=4, fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m surfctl.robustness", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--case", action="append", choices=sorted(CASES), help="run only these cases")
+    ap.add_argument("--out", type=Path, default=Path("results/robustness"))
+    args = ap.parse_args(argv)
+    names = args.case or list(CASES)
+    args.out.mkdir(parents=True, exist_ok=True)
+    results = []
+    for name in names:
+        r = run_case(name)
+        results.append(r)
+        print(f"{name:16s} " + "  ".join(f"{c}={_fmt(r[c])}" for c in COLUMNS), flush=True)
+    table = markdown_table(results)
+    (args.out / "table.md").write_text(table + "\n")
+    (args.out / "results.json").write_text(json.dumps([{k: v for k, v in r.items() if k != "log"} for r in results],
+                                                       indent=1))
+    _figure(results, args.out / "robustness.png", load_scenario("paper").task.desired_force)
+    print(table)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
