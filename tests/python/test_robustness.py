@@ -170,3 +170,25 @@ def test_plant_faults_need_the_ode_plant():
     s = with_faults(load_scenario("paper"), FaultSpec(plant=PlantMismatchSpec(mass_scale=1.2)))
     with pytest.raises(ScenarioError, match="need plant = ode"):
         Simulation(s.with_overrides(plant="double_integrator"))
+
+
+def test_laps_repeat_without_drift_and_log_every_decimates():
+    # The long run (bench/long_run.py, docs/robustness.md §3) in small: three laps, logged at
+    # 40 Hz. Laps 1 and 3 run forward, lap 2 backward; 1 and 3 must agree.
+    s = load_scenario("paper")
+    s = dataclasses.replace(s, task=dataclasses.replace(s.task, path=dataclasses.replace(s.task.path, laps=3)),
+                            simulation=dataclasses.replace(s.simulation, log_every=10))
+    sim = Simulation(s)
+    log = sim.run()
+    assert sim.finished, sim.stop_reason
+    assert np.all(np.diff(log.step) == 10)
+    track = np.flatnonzero(log.phase == 2)
+    D = sim.lifted.trajectory.duration
+    t0 = log.time[track[0]]
+    laps = [track[(log.time[track] >= t0 + k * D) & (log.time[track] < t0 + (k + 1) * D)] for k in range(3)]
+    err = [np.max(np.linalg.norm(log.tool[i] - log.target[i], axis=1)) for i in laps]
+    force = [np.mean(log.normal_force[i]) for i in laps]
+    assert abs(err[2] - err[0]) < 1e-9 and abs(force[2] - force[0]) < 1e-9
+    assert max(err) < 1e-4 and max(abs(f - F_D) for f in force) < 1e-3
+    # The reference of lap 2 is lap 1 reversed: it ends where lap 1 began.
+    assert np.allclose(log.q_d[laps[1][-1]], log.q_d[laps[0][0]], atol=2e-3)
