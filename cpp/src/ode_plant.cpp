@@ -107,8 +107,13 @@ struct OdePlant::Impl {
   std::vector<int> sphere_group;
   std::vector<Eigen::Vector3d> group_world;  // this sub-step
   std::vector<char> group_far;               // [group × (obstacles + 1)]: beyond reach of that target
-  std::vector<int> near_groups;              // [group × groups]: the groups gk > g whose bounds overlap g's
-  std::vector<int> near_count;
+  // Self-collision candidates: for group g, the groups gk > g sharing at least one pair
+  // with it (cand_group[cand_begin[g] .. cand_begin[g + 1])) and whether their bounds
+  // overlap this sub-step (cand_near, same index); for body sphere i and the m-th
+  // candidate group of its group, its pairs in ascending order
+  // (slot_pairs[slot_begin[sphere_slot[i] + m] .. slot_begin[sphere_slot[i] + m + 1])).
+  std::vector<int> cand_begin, cand_group, sphere_slot, slot_begin, slot_pairs;
+  std::vector<char> cand_near;
   std::vector<int> env_pair;                 // [sphere × (obstacles + 1)] → pair index, −1 none
   std::vector<int> self_pair;                // [sphere × spheres] → pair index (i < k), −1 none
   std::size_t n_tip_pairs = 0;
@@ -444,8 +449,35 @@ struct OdePlant::Impl {
     }
     group_world.assign(groups.size(), Eigen::Vector3d::Zero());
     group_far.assign(groups.size() * n_t, 0);
-    near_groups.assign(groups.size() * groups.size(), 0);
-    near_count.assign(groups.size(), 0);
+    const std::size_t n_g = groups.size();
+    cand_begin.assign(1, 0);
+    for (std::size_t g = 0; g < n_g; ++g) {
+      for (std::size_t k = g + 1; k < n_g; ++k) {
+        bool any = false;
+        for (int a = groups[g].first; a < groups[g].first + groups[g].count && !any; ++a) {
+          for (int b = groups[k].first; b < groups[k].first + groups[k].count && !any; ++b) {
+            any = self_pair[static_cast<std::size_t>(a) * n_s + static_cast<std::size_t>(b)] >= 0;
+          }
+        }
+        if (any) cand_group.push_back(static_cast<int>(k));
+      }
+      cand_begin.push_back(static_cast<int>(cand_group.size()));
+    }
+    cand_near.assign(cand_group.size(), 0);
+    slot_begin.assign(1, 0);
+    sphere_slot.assign(n_s, 0);
+    for (std::size_t i = 0; i < n_s; ++i) {
+      const auto g = static_cast<std::size_t>(sphere_group[i]);
+      sphere_slot[i] = static_cast<int>(slot_begin.size()) - 1;
+      for (int m = cand_begin[g]; m < cand_begin[g + 1]; ++m) {
+        const SphereGroup& other = groups[static_cast<std::size_t>(cand_group[static_cast<std::size_t>(m)])];
+        for (int k = other.first; k < other.first + other.count; ++k) {
+          const int p = self_pair[i * n_s + static_cast<std::size_t>(k)];
+          if (p >= 0) slot_pairs.push_back(p);
+        }
+        slot_begin.push_back(static_cast<int>(slot_pairs.size()));
+      }
+    }
   }
 
   /// One throw-away step with a contact joint on every pair at once: ODE allocates its
@@ -629,20 +661,19 @@ struct OdePlant::Impl {
     }
     // Body sphere against body sphere.
     for (std::size_t g = 0; g < n_g; ++g) {
-      int count = 0;
-      for (std::size_t k = g + 1; k < n_g; ++k) {
+      for (int m = cand_begin[g]; m < cand_begin[g + 1]; ++m) {
+        const auto k = static_cast<std::size_t>(cand_group[static_cast<std::size_t>(m)]);
         const double reach = groups[g].radius + groups[k].radius;
-        if (!((group_world[g] - group_world[k]).squaredNorm() > reach * reach)) near_groups[g * n_g + static_cast<std::size_t>(count++)] = static_cast<int>(k);
+        cand_near[static_cast<std::size_t>(m)] = !((group_world[g] - group_world[k]).squaredNorm() > reach * reach);
       }
-      near_count[g] = count;
     }
     for (std::size_t i = 0; i < n_s; ++i) {
       const auto g = static_cast<std::size_t>(sphere_group[i]);
-      const int* row = &self_pair[i * n_s];
-      for (int m = 0; m < near_count[g]; ++m) {
-        const SphereGroup& other = groups[static_cast<std::size_t>(near_groups[g * n_g + static_cast<std::size_t>(m)])];
-        for (int k = other.first; k < other.first + other.count; ++k) {
-          if (row[k] >= 0) collidePair(static_cast<std::size_t>(row[k]), substep, contact);
+      const int* slot = &slot_begin[static_cast<std::size_t>(sphere_slot[i])];
+      for (int m = cand_begin[g], j = 0; m < cand_begin[g + 1]; ++m, ++j) {
+        if (!cand_near[static_cast<std::size_t>(m)]) continue;
+        for (int e = slot[j]; e < slot[j + 1]; ++e) {
+          collidePair(static_cast<std::size_t>(slot_pairs[static_cast<std::size_t>(e)]), substep, contact);
         }
       }
     }
