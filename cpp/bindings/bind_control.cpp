@@ -213,6 +213,7 @@ void bind_control(py::module_& m) {
       .value("REFERENCE_TOO_FAST", ControlStatus::ReferenceTooFast)
       .value("NON_FINITE_INPUT", ControlStatus::NonFiniteInput)
       .value("NOT_INITIALIZED", ControlStatus::NotInitialized)
+      .value("WRONG_INPUT_SIZE", ControlStatus::WrongInputSize)
       .def_property_readonly("description", [](ControlStatus s) { return std::string(toString(s)); });
   py::enum_<CrossTerm>(m, "CrossTerm", "STANDARD: -k_V grad V (default); PAPER: the paper's regularized term")
       .value("STANDARD", CrossTerm::Standard)

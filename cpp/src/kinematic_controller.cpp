@@ -13,6 +13,7 @@ const char* toString(ControlStatus status) {
     case ControlStatus::ReferenceTooFast: return "reference too fast (|qd_d| >= u_max)";
     case ControlStatus::NonFiniteInput: return "non-finite input";
     case ControlStatus::NotInitialized: return "not initialized";
+    case ControlStatus::WrongInputSize: return "wrong input size (a vector does not have dof entries)";
   }
   return "unknown";
 }

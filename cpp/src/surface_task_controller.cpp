@@ -143,6 +143,21 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
 const TaskDiagnostics& SurfaceTaskController::step(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                                                    const Eigen::Ref<const Eigen::VectorXd>& qd,
                                                    const Eigen::Vector3d& force, Eigen::Ref<Eigen::VectorXd> tau) {
+  const int n = model_.dof();
+  if (q.size() != n || qd.size() != n || tau.size() != n) {
+    // A programming error on the caller's side, reported rather than read out of bounds.
+    // With a good q the arm is held against gravity; without one nothing sensible can be
+    // computed and the torque is zero (as for a NaN configuration).
+    diag_.status = ControlStatus::WrongInputSize;
+    if (tau.size() == n) {
+      if (q.size() == n && q.allFinite()) {
+        model_.gravityTorque(q, tau);
+      } else {
+        tau.setZero();
+      }
+    }
+    return diag_;
+  }
   if (q.allFinite()) advance(t, q);
   const DynamicDiagnostics& dd = dyn_.step(diag_.mode, q, qd, diag_.q_d, diag_.qd_d, diag_.qdd_d, force, tau);
   diag_.status = dd.status;
@@ -151,6 +166,11 @@ const TaskDiagnostics& SurfaceTaskController::step(double t, const Eigen::Ref<co
 
 const TaskDiagnostics& SurfaceTaskController::stepKinematic(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                                                             Eigen::Ref<Eigen::VectorXd> qd_cmd) {
+  if (q.size() != model_.dof() || qd_cmd.size() != model_.dof()) {
+    diag_.status = ControlStatus::WrongInputSize;
+    if (qd_cmd.size() == model_.dof()) qd_cmd.setZero();  // a velocity robot stops
+    return diag_;
+  }
   if (!q.allFinite()) {
     diag_.status = ControlStatus::NonFiniteInput;
     qd_cmd.setZero();

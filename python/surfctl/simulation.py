@@ -400,7 +400,7 @@ class Simulation:
             try:
                 self.start = _core.solve_tool_target(self.model, self.scene, p, axis)
             except (RuntimeError, ValueError) as exc:
-                raise ScenarioError("task.start_tool_position", f"got {tuple(p)}: no feasible start configuration: "
+                raise ScenarioError("task.start_tool_position", f"got {tuple(map(float, p))}: no feasible start configuration: "
                                     f"{exc}", s.source) from None
             self.q0 = np.array(self.start.q)
 

@@ -192,3 +192,36 @@ TEST(BadInputUrdf, LinkWithTwoParentsOrACycleIsRefused) {
 
 }  // namespace
 }  // namespace surfctl
+
+namespace surfctl {
+namespace {
+
+TEST(BadInputHotPath, WrongVectorSizesAreAStatusNotAnOutOfBoundsRead) {
+  const PaperScenario& s = paper();
+  const int n = s.model.dof();
+  RobotModel model = s.model;
+  Eigen::VectorXd g(n);
+  model.gravityTorque(s.q0, g);
+  SurfaceTaskController c(s.model, s.scene, s.belt, s.plan, s.params);
+  const Eigen::VectorXd qd = Eigen::VectorXd::Zero(n), short_qd = Eigen::VectorXd::Zero(n - 1);
+  Eigen::VectorXd tau = Eigen::VectorXd::Constant(n, 123.0);
+  // A wrong q̇: the configuration is good, so the arm is held against gravity.
+  EXPECT_EQ(c.step(0.0, s.q0, short_qd, Eigen::Vector3d::Zero(), tau).status, ControlStatus::WrongInputSize);
+  EXPECT_LT((tau - g).norm(), 1e-9 * (1.0 + g.norm()));
+  // A wrong q: zero torque, never garbage.
+  tau.setConstant(123.0);
+  EXPECT_EQ(c.step(0.0, s.q0.head(n - 1), qd, Eigen::Vector3d::Zero(), tau).status, ControlStatus::WrongInputSize);
+  EXPECT_EQ(tau.norm(), 0.0);
+  // A wrong output: nothing is written.
+  Eigen::VectorXd long_tau = Eigen::VectorXd::Constant(n + 1, 5.0);
+  EXPECT_EQ(c.step(0.0, s.q0, qd, Eigen::Vector3d::Zero(), long_tau).status, ControlStatus::WrongInputSize);
+  EXPECT_EQ(long_tau, Eigen::VectorXd::Constant(n + 1, 5.0));
+  Eigen::VectorXd qd_cmd = Eigen::VectorXd::Constant(n, 1.0);
+  EXPECT_EQ(c.stepKinematic(0.0, s.q0.head(3), qd_cmd).status, ControlStatus::WrongInputSize);
+  EXPECT_EQ(qd_cmd.norm(), 0.0);
+  // Good sizes again: controlled normally.
+  EXPECT_EQ(c.step(0.0, s.q0, qd, Eigen::Vector3d::Zero(), tau).status, ControlStatus::Ok);
+}
+
+}  // namespace
+}  // namespace surfctl

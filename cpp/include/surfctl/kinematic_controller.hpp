@@ -34,6 +34,7 @@ enum class ControlStatus {
   ReferenceTooFast,   ///< |q̇_d,i| ≥ u_max,i: the saturation bounds would be empty
   NonFiniteInput,     ///< NaN/inf in q, q̇, the reference or the force
   NotInitialized,     ///< step() before initialize()
+  WrongInputSize,     ///< a vector argument of step() does not have dof entries
 };
 const char* toString(ControlStatus status);
 
