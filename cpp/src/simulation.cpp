@@ -125,7 +125,12 @@ Simulation::Simulation(const RobotModel& model, const Scene& scene, const BeltZo
   if (max_steps_ == 0) {
     double total = task.approach_timeout + task.stabilize_duration;
     if (task.path) total += task.trackDuration() + task.track_settle;
-    max_steps_ = static_cast<int>(std::ceil(total / T)) + 2;
+    const double steps = std::ceil(total / T) + 2.0;
+    if (!(steps < 1e9)) {
+      throw std::invalid_argument("Simulation: the task lasts " + std::to_string(total) + " s = " +
+                                  std::to_string(steps) + " control steps; expected fewer than 1e9 (set max_steps)");
+    }
+    max_steps_ = static_cast<int>(steps);
   }
   log_.allocate(n, (max_steps_ + options_.log_every - 1) / options_.log_every);
   events_.reserve(4096);

@@ -361,6 +361,19 @@ def test_run_lengths_are_bounded(paper_dict):
                  "simulation.max_duration", "expected at most 10,000,000")
 
 
+def test_too_many_laps_are_refused_at_set_up(paper_dict):
+    paper_dict = copy.deepcopy(paper_dict)
+    paper_dict["task"]["path"]["laps"] = 10 ** 6
+    s = scenario_from_dict(paper_dict, source="inline")
+    with pytest.raises(ScenarioError) as info:
+        surfctl.Simulation(s)
+    assert info.value.field == "task.path.laps"
+    assert "expected at most 10,000,000" in str(info.value)
+    paper_dict["task"]["path"]["laps"] = 0
+    with pytest.raises(ScenarioError, match="task.path.laps"):
+        scenario_from_dict(paper_dict, source="inline")
+
+
 URDF_LINK = ('<link name="{0}"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" '
              'ixz="0" iyz="0"/></inertial></link>')
 URDF_JOINT = ('<joint name="{0}" type="revolute"><parent link="{1}"/><child link="{2}"/><origin xyz="0 0 0.2"/>'
