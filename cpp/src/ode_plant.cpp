@@ -116,6 +116,7 @@ struct OdePlant::Impl {
   std::vector<char> cand_near;
   std::vector<int> env_pair;                 // [sphere × (obstacles + 1)] → pair index, −1 none
   std::vector<int> self_pair;                // [sphere × spheres] → pair index (i < k), −1 none
+  int built_in_self_pairs = 0;               // self pairs left out: they overlap by construction
   std::size_t n_tip_pairs = 0;
   std::vector<dJointFeedback> feedback;  // one per pair
   std::vector<char> pair_touched;        // in this period
@@ -204,6 +205,56 @@ struct OdePlant::Impl {
       detail::requireFinite(kOwner, (field + ".center").c_str(), s.center);
       detail::requirePositive(kOwner, (field + ".radius").c_str(), s.radius);
     }
+  }
+
+  // Self-collision pairs that overlap by construction of the sphere covering, not by a
+  // motion of the arm: those overlapping in the zero pose, and those overlapping in every
+  // one of 256 random configurations within the limits (fixed seed). This is the rule of
+  // MoveIt's setup assistant ("default" and "always" collisions). Without it, the
+  // covering spheres of bodies two apart at the PA10's compact wrist touch in every
+  // sub-step and push the links apart with contact forces no real arm has (docs/plant.md §4).
+  std::vector<char> builtInOverlaps(const std::vector<int>& sphere_body) {
+    const std::size_t ns = spheres.size();
+    std::vector<char> always(ns * ns, 1), at_zero(ns * ns, 0);
+    std::vector<Eigen::Vector3d> c(ns);
+    auto centres = [&]() {
+      for (std::size_t i = 0; i < ns; ++i) c[i] = model.linkPose(spheres[i].link) * spheres[i].center;
+    };
+    auto overlap = [&](std::size_t i, std::size_t k) {
+      return (c[i] - c[k]).norm() < spheres[i].radius + spheres[k].radius;
+    };
+    model.updateKinematics(Eigen::VectorXd::Zero(n));
+    centres();
+    for (std::size_t i = 0; i < ns; ++i)
+      for (std::size_t k = i + 1; k < ns; ++k) at_zero[i * ns + k] = overlap(i, k) ? 1 : 0;
+    std::mt19937 rng(20261212u);
+    Eigen::VectorXd q(n);
+    for (int sample = 0; sample < 256; ++sample) {
+      for (int j = 0; j < n; ++j) {
+        double lo = model.positionLower()[j], hi = model.positionUpper()[j];
+        if (!std::isfinite(lo) || !std::isfinite(hi)) lo = -M_PI, hi = M_PI;
+        q[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      model.updateKinematics(q);
+      centres();
+      for (std::size_t i = 0; i < ns; ++i)
+        for (std::size_t k = i + 1; k < ns; ++k)
+          if (always[i * ns + k] && !overlap(i, k)) always[i * ns + k] = 0;
+    }
+    model.updateKinematics(Eigen::VectorXd::Zero(n));  // the build pose, which the rest of build() reads
+    std::vector<char> out(ns * ns, 0);
+    built_in_self_pairs = 0;
+    for (std::size_t i = 0; i < ns; ++i) {
+      for (std::size_t k = i + 1; k < ns; ++k) {
+        const int bi = sphere_body[i], bk = sphere_body[k];
+        if ((bi < 0 && bk < 0) || std::abs(bi - bk) <= 1) continue;
+        if (at_zero[i * ns + k] || always[i * ns + k]) {
+          out[i * ns + k] = 1;
+          ++built_in_self_pairs;
+        }
+      }
+    }
+    return out;
   }
 
   // ------------------------------------------------------------------ construction
@@ -360,9 +411,12 @@ struct OdePlant::Impl {
       sphere_geoms.push_back(gs);
     }
 
+    const std::vector<char> built_in = builtInOverlaps(sphere_body);
+
     // The pairs, in a fixed order (determinism). Static–static pairs cannot move, so
     // they are left out; so are spheres of the same or adjacent bodies (the base is
-    // body "−1", adjacent to the first moving body), which overlap by design at joints.
+    // body "−1", adjacent to the first moving body), which overlap by design at joints,
+    // and pairs that overlap by construction of the covering (builtInOverlaps).
     pairs.push_back(CollisionPair{tip, surface_geom, true, PlantEventType::LinkSurfaceCollision, -1, -1});
     for (std::size_t j = 0; j < obstacle_geoms.size(); ++j) {
       pairs.push_back(CollisionPair{tip, obstacle_geoms[j], false, PlantEventType::TipObstacleCollision, -1,
@@ -382,6 +436,7 @@ struct OdePlant::Impl {
         const int bi = sphere_body[i], bk = sphere_body[k];
         if (bi < 0 && bk < 0) continue;
         if (std::abs(bi - bk) <= 1) continue;
+        if (built_in[i * spheres.size() + k]) continue;
         // Moving geom first.
         const bool i_first = bi >= 0;
         pairs.push_back(CollisionPair{i_first ? sphere_geoms[i] : sphere_geoms[k], i_first ? sphere_geoms[k] : sphere_geoms[i],
@@ -843,6 +898,7 @@ const PlantEvent& OdePlant::event(int i) const {
 }
 long long OdePlant::totalEventCount() const { return impl_->total_events; }
 int OdePlant::eventCapacity() const { return static_cast<int>(impl_->events.size()); }
+int OdePlant::builtInSelfPairCount() const { return impl_->built_in_self_pairs; }
 
 int OdePlant::bodyCount() const { return static_cast<int>(impl_->bodies.size()); }
 int OdePlant::bodyLink(int body) const { return impl_->body_link.at(static_cast<std::size_t>(body)); }

@@ -410,8 +410,9 @@ bool Simulation::step() {
             addEvent(SimEventType::NonFinite, -1, t, true);
             stop("the ODE plant produced a non-finite state");
           } else if (pe.type == PlantEventType::LinkLinkCollision) {
-            // The covering spheres of links two apart overlap at the compact wrist; the
-            // controller does not model self-collision, so it is reported once, not fatal.
+            // A genuine contact of the arm with itself (overlaps by construction of the
+            // covering are not contacts, OdePlant): the controller does not model
+            // self-collision, so it is reported once, not fatal.
             if (!self_contact_reported_) addEvent(SimEventType::Collision, static_cast<int>(pe.type), pe.depth, false);
             self_contact_reported_ = true;
           } else {

@@ -194,3 +194,25 @@ TEST(PaperScenario, RunsAreDeterministic) {
 
 }  // namespace
 }  // namespace surfctl
+
+namespace surfctl {
+namespace {
+
+TEST(PaperScenario, CoveringSpheresThatOverlapByConstructionMakeNoContacts) {
+  // The PA10's covering spheres of bodies two apart overlap at the compact wrist in every
+  // pose; the plant leaves such pairs out (docs/plant.md §4), so the approach and the
+  // landing see no link–link contact at all — before, three per sub-step.
+  const PaperScenario& s = paper();
+  OdePlant plant(s.model, *s.scene.surface, s.options.ode, s.scene.body_spheres, s.scene.obstacles);
+  EXPECT_GT(plant.builtInSelfPairCount(), 0);
+  Simulation sim(s.model, s.scene, s.belt, s.plan, s.params, s.options, s.q0);
+  for (int k = 0; k < 1600 && sim.step(); ++k) {
+  }
+  ASSERT_GE(sim.contactStep(), 0);
+  for (const SimEvent& e : sim.events()) {
+    EXPECT_FALSE(e.type == SimEventType::Collision) << "collision event at step " << e.step << " index " << e.index;
+  }
+}
+
+}  // namespace
+}  // namespace surfctl

@@ -30,8 +30,10 @@
 // point, soft with ERP/CFM from softContactFromSpringDamper(K_e, c_e, h) — so the
 // surface is the spring K_e (N points would act as N·K_e). Frictionless by default.
 // Body spheres (on the links) also collide with the obstacles, the surface and each
-// other (except spheres of the same or of adjacent bodies): physical contacts with the
-// same spring, and logged events. The tip against an obstacle is an event too.
+// other (except spheres of the same or of adjacent bodies, and pairs that overlap by
+// construction of the covering — in the zero pose or in every one of 256 sampled
+// configurations, MoveIt's "default"/"always" rule): physical contacts with the same
+// spring, and logged events. The tip against an obstacle is an event too.
 //
 // Force sensor (forceSensor()): the wrench the tool applies to the surface, world
 // frame, = minus the contact force ODE applied to the tip body (dJointSetFeedback),
@@ -194,6 +196,9 @@ class OdePlant {
   long long totalEventCount() const;
   /// Maximum events per period: one per checked pair, plus one NonFiniteState. Never exceeded.
   int eventCapacity() const;
+  /// Self-collision sphere pairs left out because they overlap by construction of the
+  /// covering (in the zero pose, or in every sampled configuration): see the header comment.
+  int builtInSelfPairCount() const;
 
   // ---------------------------------------------------------------- diagnostics
   /// ODE bodies, one per moving link, in chain order.
