@@ -103,11 +103,11 @@ Simulation::Simulation(const RobotModel& model, const Scene& scene, const BeltZo
       // (they differ only with faults.plant).
       const PlantMismatch& mismatch = options_.faults.plant;
       if (mismatch.mass_scale != 1.0) plant_model_.scaleMasses(mismatch.mass_scale);
-      plant_surface_ = std::make_unique<TranslatedSurface>(*scene_.surface, mismatch.surface_offset);
       OdePlantOptions ode = options_.ode;
       ode.tip_radius = scene_.tip_radius;
       ode.stiffness = options_.ode.stiffness * mismatch.stiffness_scale;
-      const Surface& surface = mismatch.surface_offset.isZero(0.0) ? *scene_.surface : *plant_surface_;
+      const TranslatedSurface moved(*scene_.surface, mismatch.surface_offset);  // OdePlant clones its surface
+      const Surface& surface = mismatch.surface_offset.isZero(0.0) ? *scene_.surface : moved;
       ode_ = std::make_unique<OdePlant>(plant_model_, surface, ode, scene_.body_spheres, scene_.obstacles);
       ode_->setState(q0, Eigen::VectorXd::Zero(n));
       break;
@@ -174,7 +174,7 @@ std::string Simulation::clearancePairName(int i) const {
 int Simulation::clearancePairCount() const { return controller_->kinematic().navigation().clearances().size(); }
 
 void Simulation::sense(double t) {
-  // ---- the plant's truth
+  // ---- the plant's truth (the tool point once: the force, the monitor and the log use it)
   switch (options_.plant) {
     case PlantKind::Ode: {
       q_true_ = ode_->q();
@@ -184,6 +184,7 @@ void Simulation::sense(double t) {
       normal_force_ = s.normal_force_true;
       penetration_ = s.penetration;
       force_ = s.force;  // the ODE plant's own sensor model (noise, filter) when enabled
+      tool_true_ = model_.forwardKinematics(q_true_).translation();
       break;
     }
     case PlantKind::DoubleIntegrator:
@@ -192,7 +193,8 @@ void Simulation::sense(double t) {
       qd_true_ = options_.plant == PlantKind::Kinematic ? kinematic_->qd() : double_integrator_->qd();
       // Without contact physics the force is that of the same spring the ODE plant
       // models, K_e times the penetration, along −N.
-      const BeltState bs = controller_->belt().state(model_.forwardKinematics(q_true_).translation());
+      tool_true_ = model_.forwardKinematics(q_true_).translation();
+      const BeltState bs = controller_->belt().state(tool_true_);
       penetration_ = bs.penetration;
       normal_force_ = bs.penetration > 0.0 ? options_.ode.stiffness * bs.penetration : 0.0;
       force_true_ = -normal_force_ * bs.projection.normal;
@@ -275,15 +277,17 @@ bool Simulation::step() {
   const auto t1 = std::chrono::steady_clock::now();
   const NavigationEvaluation& nav = controller_->navigation();
   const ClearanceQuery* cq = &controller_->kinematic().navigation().clearances();
-  if (options_.faults.sensor.any()) monitorForce(*diag, model_.forwardKinematics(q_).translation());
-  else monitorForce(*diag, model_.forwardKinematics(q_true_).translation());
+  // The monitor predicts from what the controller knows: the measured q.
+  const bool q_noisy = options_.faults.sensor.q_noise_std > 0.0;
+  monitorForce(*diag, q_noisy ? model_.forwardKinematics(q_).translation() : tool_true_);
 
   // The truth for the log and the limit checks.
-  const Eigen::Vector3d tool_point = model_.forwardKinematics(q_true_).translation();
+  const Eigen::Vector3d& tool_point = tool_true_;
   double min_clearance = nav.min_clearance;
   int min_clearance_pair = nav.min_clearance_pair;
   if (truth_clearances_) {
-    truth_clearances_->evaluate(model_, 1.0);  // kinematics at q_true_ (above); exact below 1 m
+    model_.updateKinematics(q_true_);
+    truth_clearances_->evaluate(model_, 1.0);  // exact below 1 m
     cq = truth_clearances_.get();
     min_clearance = cq->minValue();
     min_clearance_pair = cq->argmin();

@@ -65,12 +65,8 @@ SurfaceTaskController::SurfaceTaskController(const RobotModel& model, const Scen
       throw std::invalid_argument("TaskPlan: the path starts " + std::to_string((q0 - task_.q_target).norm()) +
                                   " rad away from q_target; it must start at the stabilization target");
     }
-  }
-  if (task_.path) {
-    Eigen::VectorXd q1(n), qd1(n), qdd1(n), q0(n);
-    task_.path->sample(task_.path->startTime(), q0, qd1, qdd1);
-    task_.path->sample(task_.path->endTime(), q1, qd1, qdd1);
-    path_closed_ = (q1 - q0).norm() <= 1e-9;
+    const Eigen::MatrixXd& samples = task_.path->positions();
+    path_closed_ = (samples.rightCols<1>() - samples.col(0)).norm() <= 1e-9;
   }
   reset(0.0);
 }

@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
-import math
 import sys
 import time as _time
 from pathlib import Path
@@ -62,29 +61,10 @@ def with_faults(scenario: Scenario, faults: FaultSpec) -> Scenario:
     return dataclasses.replace(scenario, faults=faults)
 
 
-def _true_tracking_error(log) -> Optional[float]:
-    """Max over the second half of tracking of |tool − target| (m), from the true state."""
-    track = np.flatnonzero(log.phase == 2)
-    if track.size == 0:
-        return None
-    half = track[track.size // 2:]
-    return float(np.max(np.linalg.norm(log.tool[half] - log.target[half], axis=1)))
-
-
-def _force_errors(log, desired: float) -> Dict[str, Optional[float]]:
-    out: Dict[str, Optional[float]] = {}
-    for name, phase in (("stabilize", 1), ("track", 2)):
-        idx = np.flatnonzero(log.phase == phase)
-        if idx.size == 0:
-            out[f"{name}_force_mean"] = out[f"{name}_force_error_max"] = None
-            continue
-        # Skip the first second of stabilization (the landing transient) as the summary does.
-        if phase == 1:
-            idx = idx[log.time[idx] >= log.time[idx[0]] + 1.0] if idx.size > 400 else idx
-        f = log.normal_force[idx]
-        out[f"{name}_force_mean"] = float(np.mean(f))
-        out[f"{name}_force_error_max"] = float(np.max(np.abs(f - desired)))
-    return out
+def _track_force_error_max(log, desired: float) -> Optional[float]:
+    """Largest |F − F_d| while tracking (N), from the plant's true normal force."""
+    idx = np.flatnonzero(log.phase == 2)
+    return float(np.max(np.abs(log.normal_force[idx] - desired))) if idx.size else None
 
 
 def run_case(name: str, scenario: Optional[Scenario] = None, faults: Optional[FaultSpec] = None) -> Dict[str, Any]:
@@ -112,12 +92,15 @@ def run_case(name: str, scenario: Optional[Scenario] = None, faults: Optional[Fa
         "velocity_limit_events": kinds.count("velocity_limit"),
         "force_mismatch_events": kinds.count("force_mismatch"),
         "first_force_mismatch_time": next((e["time"] for e in events if e["type"] == "force_mismatch"), None),
-        "track_error_max_second_half": _true_tracking_error(log),
+        # The summary's figures are the plant's truth (the log's tool and normal force).
+        "track_error_max_second_half": summ["track_error_max_second_half"],
+        "stabilize_force_mean": summ["stabilize_force_mean"],
+        "track_force_mean": summ["track_force_mean"],
+        "track_force_error_max": _track_force_error_max(log, base.task.desired_force),
         "max_abs_force_model_error": float(np.max(np.abs(log.force_model_error))) if len(log) else 0.0,
         "sim_time": float(log.time[-1]) if len(log) else 0.0,
         "wall_time": wall,
     }
-    out.update(_force_errors(log, base.task.desired_force))
     out["log"] = log
     return out
 

@@ -32,8 +32,8 @@ from .scenario import ScenarioError
 if TYPE_CHECKING:  # pragma: no cover
     from .scenario import Scenario
 
-__all__ = ["TARGET_TOLERANCE", "MAX_PATH_DURATION", "MAX_RUN_STEPS", "check_run_length", "check_target",
-           "check_obstacles", "check_start", "check_scene", "check_path_time_scaling", "check_scene_setup",
+__all__ = ["TARGET_TOLERANCE", "MAX_PATH_DURATION", "MAX_RUN_STEPS", "check_run_length", "check_laps_run_length",
+           "check_target", "check_obstacles", "check_start", "check_scene", "check_path_time_scaling", "check_scene_setup",
            "check_reference_setup", "check_setup"]
 
 #: m: the target's distance to the surface above which it is refused (below, its closest
@@ -73,6 +73,19 @@ def check_run_length(s: "Scenario") -> None:
         raise ScenarioError(field, f"got {parts[field]:g} s: the whole task would need {steps:.4g} control steps of "
                             f"{T:g} s, expected at most {MAX_RUN_STEPS:,} (the log is pre-allocated; set "
                             "simulation.max_duration to cap the run)", src)
+
+
+def check_laps_run_length(s: "Scenario", lap_duration: float) -> None:
+    """With the lifted path's duration known: laps × lap + the other phases within MAX_RUN_STEPS."""
+    if s.simulation.max_duration is not None:
+        return  # check_run_length bounded the capped run
+    laps = s.task.path.laps
+    run = s.task.approach_timeout + s.task.stabilize_duration + s.task.track_settle + laps * lap_duration
+    steps = run / s.plant.period
+    if steps > MAX_RUN_STEPS:
+        raise ScenarioError("task.path.laps", f"got {laps}: {laps} laps of {lap_duration:.4g} s need {steps:.4g} "
+                            f"control steps, expected at most {MAX_RUN_STEPS:,} (the log is pre-allocated; set "
+                            "simulation.max_duration)", s.source)
 
 
 # --------------------------------------------------------------------------- geometry

@@ -432,13 +432,7 @@ class Simulation:
                                    path_laps=s.task.path.laps)
         if self.lifted is not None:
             self.plan.path = self.lifted.trajectory
-            run = s.task.approach_timeout + s.task.stabilize_duration + s.task.track_settle + \
-                s.task.path.laps * self.lifted.trajectory.duration
-            if s.simulation.max_duration is None and run / s.plant.period > setup_checks.MAX_RUN_STEPS:
-                raise ScenarioError("task.path.laps", f"got {s.task.path.laps}: {s.task.path.laps} laps of "
-                                    f"{self.lifted.trajectory.duration:.4g} s need {run / s.plant.period:.4g} control "
-                                    f"steps, expected at most {setup_checks.MAX_RUN_STEPS:,} (the log is "
-                                    "pre-allocated; set simulation.max_duration or simulation.log_every)", s.source)
+            setup_checks.check_laps_run_length(s, self.lifted.trajectory.duration)
         try:
             self._sim = _core.Simulation(self.model, self.scene, self.belt, self.plan, self.params, self.options,
                                          self.q0)

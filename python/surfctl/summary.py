@@ -112,7 +112,7 @@ def summarize(log, scenario: Scenario) -> Dict[str, Any]:
         out["track_force_error_rms"] = _f(np.sqrt(np.mean((f - F_d) ** 2)))
 
     # ---- timing
-    sim_time = n * period
+    sim_time = float(t[-1]) + period if n else 0.0  # rows may be every log_every-th step
     wall = float(meta.get("wall_time", 0.0) or 0.0)
     out["sim_time"] = _f(sim_time)
     out["wall_time"] = _f(wall)

@@ -169,13 +169,13 @@ class Simulation {
   bool self_contact_reported_ = false;
   int last_saturated_mask_ = 0;
   RobotModel plant_model_;                   // the plant's arm: model_ with faults.plant.mass_scale
-  std::unique_ptr<Surface> plant_surface_;   // the plant's surface: moved by faults.plant.surface_offset
   std::unique_ptr<ClearanceQuery> truth_clearances_;  // at the true q when q is measured with noise
   std::mt19937 rng_;
   std::normal_distribution<double> gauss_{0.0, 1.0};
   Eigen::VectorXd q_true_, qd_true_, tau_plant_;
   Eigen::MatrixXd J_push_;
   Eigen::Vector3d force_true_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tool_true_ = Eigen::Vector3d::Zero();  // the tool point at q_true_ (sense())
   double force_error_ = 0.0, mismatch_time_ = 0.0;
   bool mismatch_active_ = false;
   int max_steps_ = 0;
