@@ -137,6 +137,12 @@ void bind_reference(py::module_& m) {
                                                      "clearance_influence", "singular_influence"});
       });
 
+  py::enum_<TargetSelection>(m, "TargetSelection",
+                             "TRAVEL_TIME: the feasible candidate nearest the seed in saturated travel time "
+                             "(default); MARGIN: the one with the largest margin score")
+      .value("TRAVEL_TIME", TargetSelection::TravelTime)
+      .value("MARGIN", TargetSelection::Margin);
+
   py::class_<SurfaceIkOptions> ik_opts(m, "SurfaceIkOptions", "Options of solve_surface_target. Keyword-constructible.");
   ik_opts.def(py::init([](const py::kwargs& kw) { return kwConstruct<SurfaceIkOptions>(kw); }))
       .def_readwrite("joint_margin", &SurfaceIkOptions::joint_margin, "rad")
@@ -151,10 +157,25 @@ void bind_reference(py::module_& m) {
       .def_readwrite("max_step", &SurfaceIkOptions::max_step, "rad")
       .def_readwrite("null_space_gain", &SurfaceIkOptions::null_space_gain)
       .def_readwrite("clearance_scale", &SurfaceIkOptions::clearance_scale, "m")
+      .def_readwrite("selection", &SurfaceIkOptions::selection)
+      .def_readwrite("travel_gain", &SurfaceIkOptions::travel_gain, "0 leaves the travel-time candidate out")
       .def_readwrite("cost", &SurfaceIkOptions::cost)
       .def("__repr__", [](const py::object& self) {
-        return fieldRepr(self, "SurfaceIkOptions", {"joint_margin", "clearance_margin", "generated_seeds", "cost"});
+        return fieldRepr(self, "SurfaceIkOptions",
+                         {"joint_margin", "clearance_margin", "generated_seeds", "selection", "cost"});
       });
+
+  py::class_<SurfaceIkCandidate>(m, "SurfaceIkCandidate", "One polished candidate of the target solver.")
+      .def_readonly("q", &SurfaceIkCandidate::q)
+      .def_readonly("seed_index", &SurfaceIkCandidate::seed_index)
+      .def_readonly("travel_descent", &SurfaceIkCandidate::travel_descent,
+                    "the caller's seed with the travel-time descent")
+      .def_readonly("converged", &SurfaceIkCandidate::converged)
+      .def_readonly("feasible", &SurfaceIkCandidate::feasible)
+      .def_readonly("score", &SurfaceIkCandidate::score)
+      .def_readonly("travel_time", &SurfaceIkCandidate::travel_time, "s, from the seed at u_max")
+      .def_readonly("min_joint_margin", &SurfaceIkCandidate::min_joint_margin, "rad")
+      .def_readonly("min_clearance", &SurfaceIkCandidate::min_clearance, "m");
 
   py::class_<SurfaceIkResult>(m, "SurfaceIkResult", "A point-stabilization target q_d and its margins.")
       .def_readonly("q", &SurfaceIkResult::q)
@@ -171,6 +192,9 @@ void bind_reference(py::module_& m) {
       .def_readonly("seed_index", &SurfaceIkResult::seed_index)
       .def_readonly("seeds_tried", &SurfaceIkResult::seeds_tried)
       .def_readonly("feasible_seeds", &SurfaceIkResult::feasible_seeds)
+      .def_readonly("travel_descent", &SurfaceIkResult::travel_descent)
+      .def_readonly("travel_time", &SurfaceIkResult::travel_time, "s, from the seed at u_max; 0 without a seed")
+      .def_readonly("candidates", &SurfaceIkResult::candidates)
       .def("__repr__", [](const SurfaceIkResult& r) {
         std::ostringstream o;
         o << "<SurfaceIkResult position_error=" << r.position_error << " axis_error=" << r.axis_error

@@ -40,13 +40,13 @@ def test_paper_scenario_meets_every_claim(paper_run):
     # Regression bounds near today's measured values (docs/scenario.md), so a change that
     # makes the run worse but stays inside the paper's bounds is caught: max ratio 0.980,
     # joint margin 0.574 rad, obstacle clearance >= 0.101 m (a lower bound: docs/scenario.md),
-    # region clearance 0.160 m, contact at step 943, stabilization 1.1e-12 m and 2.0000 N,
-    # tracking 6.3e-6 m and 2.00002 N.
+    # region clearance 0.160 m, contact at step 934 (943 before the target was chosen by travel
+    # time, docs/reference.md §3), stabilization 1.6e-14 m and 2.0000 N, tracking 6.0e-6 m and 2.00002 N.
     assert summary["max_joint_velocity_ratio"] <= 0.99
     assert summary["min_joint_limit_margin"] >= 0.5
     assert summary["min_obstacle_clearance"] >= 0.09
     assert summary["min_region_clearance"] >= 0.14
-    assert 900 <= summary["contact_step"] <= 990
+    assert 900 <= summary["contact_step"] <= 950
     assert summary["stabilize_final_position_error"] <= 1e-9
     assert summary["stabilize_force_mean"] == pytest.approx(F_d, rel=1e-3)
     assert summary["track_error_max_second_half"] <= 2e-5

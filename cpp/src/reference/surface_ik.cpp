@@ -258,17 +258,45 @@ struct Candidate {
   bool feasible = false;
   double score = -std::numeric_limits<double>::infinity();  ///< feasible: larger is better
   double violation = std::numeric_limits<double>::infinity();  ///< converged, infeasible: smaller is better
+  double travel_time = 0.0;  ///< from the caller's seed, s
   int seed_index = -1;
+  bool travel_descent = false;
 };
 
-/// True when a is the better candidate (ties go to the earlier seed, so the choice is
-/// deterministic and a good caller seed wins).
-bool better(const Candidate& a, const Candidate& b) {
+/// True when a is the better candidate (ties go to the earlier candidate, so the choice is
+/// deterministic and a good caller seed wins). by_travel: feasible candidates are ranked
+/// by travel time first; times within 1e-9 s count as equal (the same configuration
+/// reached from two seeds differs in the last digits), then by score.
+bool better(const Candidate& a, const Candidate& b, bool by_travel) {
   if (a.converged != b.converged) return a.converged;
   if (!a.converged) return a.position_error + a.axis_error < b.position_error + b.axis_error;
   if (a.feasible != b.feasible) return a.feasible;
-  if (a.feasible) return a.score > b.score;
+  if (a.feasible) {
+    if (by_travel && std::abs(a.travel_time - b.travel_time) > 1e-9) return a.travel_time < b.travel_time;
+    return a.score > b.score;
+  }
   return a.violation < b.violation;
+}
+
+/// T = max_i |q_i − from_i| / rate_i: the least time any motion with |q̇_i| ≤ rate_i needs.
+double travelTime(const Eigen::VectorXd& q, const Eigen::VectorXd& from, const Eigen::VectorXd& rate) {
+  return ((q - from).cwiseAbs().array() / rate.array()).maxCoeff();
+}
+
+/// Gradient of the p-norm ‖x‖_p of x_i = (q_i − from_i)/rate_i, a smooth stand-in for the
+/// max-norm T (its subgradient moves one joint at a time and stalls where two tie); p = 8
+/// puts the weight on the joints within ~10 % of the slowest. Each component is at most
+/// 1/rate_i in magnitude, so the descent step is bounded whatever the distance.
+void travelGradient(const Eigen::VectorXd& q, const Eigen::VectorXd& from, const Eigen::VectorXd& rate,
+                    Eigen::Ref<Eigen::VectorXd> gradient) {
+  constexpr int p = 8;
+  const Eigen::ArrayXd x = (q - from).array() / rate.array();
+  const double norm = std::pow(x.abs().pow(p).sum(), 1.0 / p);
+  if (!(norm > 0.0)) {
+    gradient.setZero();
+    return;
+  }
+  gradient = ((x.abs() / norm).pow(p - 1) * x.sign() / rate.array()).matrix();
 }
 
 /// Seeds independent of the caller: a few "reach toward the target" postures built from
@@ -362,6 +390,7 @@ void checkIkOptions(const char* who, const SurfaceIkOptions& options) {
   requireOption(who, "max_step", options.max_step, options.max_step > 0.0, "> 0");
   requireOption(who, "null_space_gain", options.null_space_gain, options.null_space_gain >= 0.0, ">= 0");
   requireOption(who, "clearance_scale", options.clearance_scale, options.clearance_scale > 0.0, "> 0");
+  requireOption(who, "travel_gain", options.travel_gain, options.travel_gain >= 0.0, ">= 0");
 }
 
 /// The solver behind solveSurfaceTarget and solveToolTarget: result.tip_target and
@@ -380,10 +409,17 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
   RobotData data(model);
   ClearanceQuery clearances(model, scene);
   const MarginCost cost(model, options.cost);
+  // The travel candidate keeps every barrier of the margin cost but not the centring,
+  // which would pull it towards the middle of the ranges and away from the seed.
+  MarginCostOptions barrier_options = options.cost;
+  barrier_options.center_weight = 0.0;
+  const MarginCost barriers(model, barrier_options);
   SurfaceTask task(n);
 
   const Eigen::Vector3d& p_d = result.tip_target;
   const Eigen::Vector3d& a_d = result.axis_target;
+  const Eigen::VectorXd& rate = model.velocityLimit();
+  const bool by_travel = options.selection == TargetSelection::TravelTime && seed.size() != 0;
 
   std::vector<Eigen::VectorXd> seeds;
   if (seed.size() != 0) seeds.push_back(seed);
@@ -391,13 +427,20 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
   if (seeds.empty()) {
     throw std::invalid_argument(std::string(who) + ": no seed: give a seed or generated_seeds >= 1");
   }
+  // Runs: every seed with the margin descent, then (ranking by travel) the caller's seed
+  // with the travel descent: the margin descent from the seed drifts towards mid-range,
+  // which is rarely the configuration nearest the seed.
+  const std::size_t runs = seeds.size() + (by_travel && options.travel_gain > 0.0 ? 1 : 0);
 
   // The barrier terms need exact clearances within their influence distance only.
   const double cutoff = std::max(options.cost.clearance_influence, options.clearance_margin);
-  Eigen::VectorXd grad(n), null_dir(n), dq_task(n), dq(n);
+  Eigen::VectorXd grad(n), travel_grad(n), null_dir(n), dq_task(n), dq(n);
   Candidate best;
   int feasible = 0;
-  for (std::size_t si = 0; si < seeds.size(); ++si) {
+  result.candidates.clear();
+  for (std::size_t run = 0; run < runs; ++run) {
+    const bool travel_descent = run == seeds.size();
+    const std::size_t si = travel_descent ? 0 : run;
     Eigen::VectorXd q = seeds[si];
     clampToLimits(model, q);
     // Phase 1: converge the task while descending the margin cost in the null space.
@@ -406,9 +449,17 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
       task.evaluate(model, data, p_d, a_d);
       task.solve(limitedTaskError(task.error(), 0.1, 0.5), options.damping, options.singular_value_threshold, dq_task);
       clearances.evaluate(model, data, cutoff);
-      cost.evaluate(model, data, q, clearances, grad);
+      // grad is the step's direction times its gain (the null-space projection is linear).
+      if (travel_descent) {
+        barriers.evaluate(model, data, q, clearances, grad);
+        travelGradient(q, seed, rate, travel_grad);
+        grad = options.null_space_gain * grad + options.travel_gain * travel_grad;
+      } else {
+        cost.evaluate(model, data, q, clearances, grad);
+        grad *= options.null_space_gain;
+      }
       task.projectOntoNullSpace(grad, options.damping, options.singular_value_threshold, null_dir);
-      dq = -options.null_space_gain * null_dir;
+      dq = -null_dir;
       limitStep(dq, 0.5 * options.max_step);
       dq += dq_task;
       limitStep(dq, options.max_step);
@@ -432,6 +483,8 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
     }
     c.q = q;
     c.seed_index = static_cast<int>(si);
+    c.travel_descent = travel_descent;
+    c.travel_time = seed.size() != 0 ? travelTime(q, seed, rate) : 0.0;
     c.position_error = task.positionError();
     c.axis_error = task.axisError();
     c.joints = jointMargin(model, q);
@@ -445,7 +498,18 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
                              std::max(0.0, options.clearance_margin - c.min_clearance) / options.clearance_scale);
     }
     if (c.feasible) ++feasible;
-    if (best.seed_index < 0 || better(c, best)) best = std::move(c);
+    SurfaceIkCandidate view;
+    view.q = c.q;
+    view.seed_index = c.seed_index;
+    view.travel_descent = c.travel_descent;
+    view.converged = c.converged;
+    view.feasible = c.feasible;
+    view.score = c.converged ? c.score : 0.0;
+    view.travel_time = c.travel_time;
+    view.min_joint_margin = c.joints.min_margin;
+    view.min_clearance = c.min_clearance;
+    result.candidates.push_back(std::move(view));
+    if (best.seed_index < 0 || better(c, best, by_travel)) best = std::move(c);
   }
 
   result.q = best.q;
@@ -457,6 +521,8 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
   result.min_clearance = best.min_clearance;
   result.min_clearance_pair = best.min_clearance_pair;
   result.seed_index = best.seed_index;
+  result.travel_descent = best.travel_descent;
+  result.travel_time = best.travel_time;
   result.seeds_tried = static_cast<int>(seeds.size());
   result.feasible_seeds = feasible;
 

@@ -8,14 +8,18 @@
 // the spring answers F_d — and the direction is −N(s1, s2).
 //
 // A 7-joint arm has two more degrees of freedom than the task (the roll and the arm's
-// self-motion). solveSurfaceTarget() spends them on margin: it runs damped least squares
-// on the task with a null-space descent of MarginCost (joint-limit centring and barriers
-// on every clearance of the ClearanceQuery) from several deterministic seeds, polishes the
-// task to machine precision, and keeps the best candidate (task converged, then feasible,
-// then the larger margin). SurfaceTask and MarginCost are public because the path lifting
-// (path_lifting.hpp) drives the same task with the same null-space term.
+// self-motion). solveSurfaceTarget() spends them on margin and on time: it runs damped
+// least squares on the task with a null-space descent of MarginCost (joint-limit centring
+// and barriers on every clearance of the ClearanceQuery) from several deterministic seeds,
+// and from the caller's seed once more with a descent of the saturated travel time
+// instead of the centring; it polishes each candidate to machine precision and keeps the
+// best (task converged, then feasible, then the shortest travel time from the caller's
+// seed, T = max_i |q_i − seed_i| / u_max,i). SurfaceTask and MarginCost are public
+// because the path lifting (path_lifting.hpp) drives the same task with the same
+// null-space term.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "surfctl/geometry/belt_zone.hpp"
 #include "surfctl/geometry/clearance_query.hpp"
@@ -137,6 +141,16 @@ struct JointMargin {
 };
 JointMargin jointMargin(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q);
 
+/// How the feasible candidates are ranked (docs/reference.md §3).
+enum class TargetSelection {
+  /// The shortest saturated travel time from the caller's seed, T = max_i |q_i − seed_i| / u_max,i
+  /// (the least time any controller needs with |q̇_i| ≤ u_max,i); ties go to the larger margin
+  /// score. Without a caller seed there is nothing to travel from: ranked as Margin.
+  TravelTime,
+  /// The larger margin score min(normalized joint margin, clearance / clearance_scale).
+  Margin,
+};
+
 struct SurfaceIkOptions {
   double joint_margin = 0.1;       ///< rad: required distance of every joint from its limits
   double clearance_margin = 0.02;  ///< m: required value of every clearance (ClearanceQuery)
@@ -153,7 +167,24 @@ struct SurfaceIkOptions {
   double null_space_gain = 0.05;   ///< rad per unit of ∇C per iteration
   /// Ranking of feasible candidates: score = min(normalized joint margin, clearance / scale).
   double clearance_scale = 0.10;   ///< m
+  TargetSelection selection = TargetSelection::TravelTime;
+  /// TravelTime with a caller seed: gain of the extra candidate's null-space descent of the
+  /// travel time (rad per unit of its gradient per iteration); 0 leaves that candidate out.
+  double travel_gain = 0.05;
   MarginCostOptions cost;
+};
+
+/// One polished candidate of the solver, for inspection (SurfaceIkResult::candidates).
+struct SurfaceIkCandidate {
+  Eigen::VectorXd q;
+  int seed_index = -1;
+  bool travel_descent = false;  ///< the caller's seed with the travel-time descent
+  bool converged = false;
+  bool feasible = false;        ///< converged and both margins met
+  double score = 0.0;           ///< margin score (converged candidates)
+  double travel_time = 0.0;     ///< s, from the caller's seed at u_max (0 without a seed)
+  double min_joint_margin = 0.0;  ///< rad
+  double min_clearance = 0.0;     ///< m
 };
 
 struct SurfaceIkResult {
@@ -169,8 +200,12 @@ struct SurfaceIkResult {
   double min_clearance = 0.0;  ///< m, over every pair of the ClearanceQuery
   std::string min_clearance_pair;
   int seed_index = -1;    ///< which seed won: 0 is the caller's seed when one was given
+  bool travel_descent = false;  ///< the winner is the caller's seed's travel-time candidate
   int seeds_tried = 0;
-  int feasible_seeds = 0;
+  int feasible_seeds = 0;   ///< feasible candidates (the travel candidate counts too)
+  /// T = max_i |q_i − seed_i| / u_max,i of q from the caller's seed (s); 0 without a seed.
+  double travel_time = 0.0;
+  std::vector<SurfaceIkCandidate> candidates;  ///< every polished candidate, in the order tried
 };
 
 /// Solve for q_d with the tip centre at belt.tipCenterAt(s1, s2, δ) and the tool axis along
