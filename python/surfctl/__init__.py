@@ -9,15 +9,17 @@ The modules are layers; each imports only modules of the layers above it in this
 
 1. ``_format`` (numbers in messages), ``errors`` (ScenarioError)
 2. ``spec`` (the scenario as frozen dataclasses)
-3. ``toml_values`` -> ``read_faults`` -> ``read_scenario`` (a TOML document to a spec, no C++)
+3. ``toml_values`` -> ``read_faults``, ``overrides`` (``--set`` on the document) -> ``read_scenario``
+   (a TOML document to a spec, no C++)
 4. ``_core`` (the C++ extension)
 5. ``enums`` (the C++ enums as IntEnums), ``models`` (the shipped robot, data files)
 6. ``build`` (a spec to ``_core`` objects)
 7. ``setup_checks`` (checks that need the robot and the geometry)
-8. ``loading`` (``load_scenario``: read, then check)
+8. ``loading`` (``load_scenario``: read, then check), ``sweep_variants``
 9. ``log``, ``progress`` -> ``simulation``
-10. ``summary``, ``plots`` -> ``robustness``
-11. ``cli``, then the package itself and ``__main__``
+10. ``summary``, ``plots`` -> ``robustness``, ``sweep_run`` (one variant)
+11. ``sweep_engines``, ``sweep_results``, ``sweep_plot`` -> ``sweeps`` (``surfctl.sweep``) -> ``sweep_cli``
+12. ``cli``, then the package itself and ``__main__``
 """
 from ._core import (
     BeltRegion,
@@ -62,6 +64,7 @@ from .models import data_path, pa10
 from .simulation import Simulation
 from .spec import Scenario
 from .summary import format_summary, summarize
+from .sweeps import sweep  # pandas and dask are imported when a sweep runs (optional: surfctl[sweep])
 
 
 def draw_scene(*args, **kwargs):
@@ -80,6 +83,6 @@ __all__ = [
     "NavigationFunction", "NavigationMode", "NavigationParams", "OdePlant", "OdePlantOptions", "Plane", "RasterPath",
     "RobotModel", "Scene", "Sphere", "SurfaceRegion", "TaskPlan", "__version__",
     "body_spheres_from_collision_geometry", "lift_path", "solve_surface_target", "solve_tool_target",
-    "data_path", "pa10", "draw_scene", "Scenario", "ScenarioError", "load_scenario", "parse_scenario",
+    "data_path", "pa10", "draw_scene", "sweep", "Scenario", "ScenarioError", "load_scenario", "parse_scenario",
     "Log", "Simulation", "format_summary", "summarize",
 ]

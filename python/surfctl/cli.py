@@ -4,6 +4,11 @@
     surfctl run SCENARIO --out DIR          run a scenario ("paper" or a TOML file): summary.json,
                                             log.npz, log.csv and the figures in DIR, the claims table
     surfctl check SCENARIO                  validate a scenario and print what it resolves to
+    surfctl sweep SCENARIO --vary KEY=V1,V2 many variants in parallel: DIR/results.csv, sweep.png
+                                            (docs/sweeps.md)
+
+run and check take --set KEY=VALUE (repeatable): a dotted key of the scenario file and a TOML
+value, checked like the file's own values (task.desired_force=3, plant.type=kinematic).
 
 Exit codes: 0 when the command completed and, for ``run``, every applicable claim holds;
 1 when a run's applicable claim fails (``--no-fail`` keeps 0: the table still says which);
@@ -21,8 +26,10 @@ import numpy as np
 from . import _format
 from ._core import JointType, RobotModel, body_model
 from .build import body_model_report
+from .overrides import assignment_argument
 from .simulation import describe_body_model
 from .models import pa10
+from .sweep_cli import add_sweep_arguments, sweep_command
 
 
 def _model_summary(model: RobotModel) -> str:
@@ -50,6 +57,8 @@ def _model_summary(model: RobotModel) -> str:
 
 
 def _add_overrides(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--set", action="append", default=[], type=assignment_argument, metavar="KEY=VALUE",
+                   dest="overrides", help="override a scenario field by its dotted key (TOML value); repeatable")
     p.add_argument("--plant", choices=["ode", "double_integrator", "kinematic"], help="override plant.type")
     p.add_argument("--controller", choices=["dynamic", "kinematic"], help="override controller.type")
     p.add_argument("--nav-form", choices=["rk", "paper"], help="override controller.nav_form")
@@ -61,7 +70,7 @@ def _add_overrides(p: argparse.ArgumentParser) -> None:
 def _load(args):
     from .loading import load_scenario
 
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, overrides=args.overrides)
     return scenario.with_overrides(plant=args.plant, controller=args.controller, nav_form=args.nav_form,
                                    cross_term=args.cross_term, max_duration=args.max_duration)
 
@@ -138,6 +147,8 @@ def main(argv: list[str] | None = None) -> int:
     p_check = sub.add_parser("check", help="validate a scenario and print what it resolves to")
     p_check.add_argument("scenario", help="'paper' or a scenario TOML file")
     _add_overrides(p_check)
+    add_sweep_arguments(sub.add_parser("sweep", help="run many variants of a scenario in parallel, one results "
+                                                     "table (docs/sweeps.md)"))
     args = parser.parse_args(argv)
 
     try:
@@ -153,6 +164,8 @@ def main(argv: list[str] | None = None) -> int:
             return _check(args)
         elif args.command == "run":
             return _run(args)
+        elif args.command == "sweep":
+            return sweep_command(args)
     except (ValueError, FileNotFoundError) as exc:
         print(f"surfctl: error: {exc}", file=sys.stderr)
         return 2

@@ -17,17 +17,20 @@ LAYERS: List[List[str]] = [
     ["_format", "errors"],              # how messages print numbers; ScenarioError
     ["spec"],                           # the scenario as plain frozen dataclasses
     ["toml_values"],                    # typed getters of TOML values, Table
-    ["read_faults"],                    # [faults], [force_monitor] -> spec
+    ["read_faults", "overrides"],       # [faults], [force_monitor] -> spec; --set KEY=VALUE on the document
     ["read_scenario"],                  # a parsed TOML document -> Scenario
     ["_core"],                          # the C++ extension: nothing above reads C++ into a spec
     ["enums", "models"],                # the C++ enums as IntEnums; the shipped robot and data files
     ["build"],                          # spec -> _core objects
     ["setup_checks"],                   # checks that need the robot and the geometry
-    ["loading"],                        # load_scenario: read, then check
+    ["loading", "sweep_variants"],      # load_scenario: read, then check; a sweep's variants
     ["log", "progress"],                # the log and its fields; the progress bar
     ["simulation"],                     # the runnable scenario
     ["summary", "plots"],               # a run against the paper's claims; its figures
-    ["robustness"],                     # the fault cases
+    ["robustness", "sweep_run"],        # the fault cases; one variant of a sweep, where a worker runs it
+    ["sweep_engines", "sweep_results", "sweep_plot"],  # local processes or Dask; rows and files; sweep.png
+    ["sweeps"],                         # surfctl.sweep: variants -> engine -> table
+    ["sweep_cli"],                      # surfctl sweep
     ["cli"],                            # the surfctl command
     ["__init__", "__main__"],           # the package's names; python -m surfctl
 ]
