@@ -38,14 +38,15 @@ def _load() -> str:
     return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
-def one_sweep(workers: int, engine: str) -> float:
+def one_sweep(workers: int, engine: str, vary=None):
+    """Wall time of the sweep and the median of its variants' own wall times (s)."""
     with tempfile.TemporaryDirectory(prefix="surfctl-bench-sweep-") as tmp:
         t0 = time.perf_counter()
-        df = surfctl.sweep("paper", vary=GRID, workers=workers, engine=engine, out=Path(tmp) / "s",
+        df = surfctl.sweep("paper", vary=vary or GRID, workers=workers, engine=engine, out=Path(tmp) / "s",
                            progress=False, report=False, plot=False)
         wall = time.perf_counter() - t0
-    assert len(df) == 16 and (df["status"] == "ran").all(), df[["id", "status", "error"]]
-    return wall
+    assert (df["status"] != "crashed").all(), df[["id", "status", "error"]]
+    return wall, float(df["variant_wall_time"].median())
 
 
 def main() -> None:
@@ -55,14 +56,16 @@ def main() -> None:
     args = ap.parse_args()
     print(f"machine: {os.cpu_count()} CPUs, {_cpu()}, {platform.system()} {platform.release()}, "
           f"Python {platform.python_version()}; engine {args.engine}")
+    # Start the local engine's fork server (it imports surfctl once) outside the timing.
+    one_sweep(1, args.engine, vary={"controller.k1": [0]})
     walls = {1: [], 2: []}
     for rep in range(args.repeats):
         for workers in (1, 2):
             before = _load()
-            wall = one_sweep(workers, args.engine)
+            wall, per_run = one_sweep(workers, args.engine)
             walls[workers].append(wall)
-            print(f"  repeat {rep + 1}, {workers} worker(s): {wall:.1f} s, {16 * 60 / wall:.1f} runs/min "
-                  f"(load average before {before}, after {_load()})", flush=True)
+            print(f"  repeat {rep + 1}, {workers} worker(s): {wall:.1f} s, {16 * 60 / wall:.1f} runs/min, median "
+                  f"run {per_run:.2f} s (load average before {before}, after {_load()})", flush=True)
     w1, w2 = statistics.median(walls[1]), statistics.median(walls[2])
     print(f"median: 1 worker {16 * 60 / w1:.1f} runs/min, 2 workers {16 * 60 / w2:.1f} runs/min, "
           f"speed-up {w1 / w2:.2f}x")

@@ -63,7 +63,7 @@ def plot_sweep(rows: Sequence[Dict[str, Any]], varied_keys: Sequence[str], claim
         if not claims:
             axes[0][j].text(0.5, 0.5, "no run produced claim values", ha="center", va="center")
     fig.suptitle(f"{len(ran)} runs of {len(rows)} variants: claim values (green pass, red fail)", fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.3 / fig.get_figheight()))  # room for the title
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return path

@@ -167,9 +167,13 @@ def test_the_cli_sweep_writes_the_table_and_the_report(tmp_path, capsys):
     from surfctl.cli import main
 
     code = main(["sweep", "paper", "--vary", "controller.k1=20,0", "--set", "simulation.max_duration=7",
-                 "--workers", "2", "--out", str(tmp_path / "cli"), "--no-plots"])
+                 "--workers", "2", "--out", str(tmp_path / "cli"), "--no-plots", "--keep-logs"])
     captured = capsys.readouterr()
     assert code == 0, captured.err
+    table = read_csv(tmp_path / "cli" / "results.csv")
+    ran_id = table[table.status == "ran"]["id"].iloc[0]
+    log = surfctl.Log.from_npz(tmp_path / "cli" / "runs" / ran_id / "log.npz")
+    assert len(log) == 2800 and log.meta["scenario"] == "paper"
     assert "2 variants: 1 ran, 1 refused, 0 crashed; 0/1 runs passed" in captured.out
     assert "stabilize_force_mean" in captured.out and "controller.k1: got 0" in captured.out
     assert "\r" not in captured.err and "run 1/2" in captured.err  # not a terminal: plain lines
