@@ -51,6 +51,7 @@ class ProgressBar:
         self.interactive = is_interactive(self.stream) if interactive is None else interactive
         self.last_decile = -1
         self.note = ""
+        self.total = 0
 
     def _rate_and_eta(self, done: int, total: int, elapsed: float) -> str:
         rate = done / elapsed if elapsed > 0 else 0.0
@@ -60,6 +61,7 @@ class ProgressBar:
 
     def __call__(self, done: int, total: int) -> None:
         elapsed = _time.perf_counter() - self.start
+        self.total = total
         if elapsed < self.delay and done < total:
             return
         frac = min(1.0, done / total) if total else 1.0
@@ -82,9 +84,11 @@ class ProgressBar:
         """End the bar's line (terminal only: the plain lines are complete already)."""
         if not (self.shown and self.interactive):
             return
-        if done is not None:
+        if done is not None:  # where it ended: the whole bar only if all of it was done
             elapsed = _time.perf_counter() - self.start
-            self.stream.write(f"\r  [{'#' * self.width}] done at {self.unit} {done} ({elapsed:.1f} s)"
-                              + (f"  {self.note}" if self.note else "") + "\033[K")
+            frac = min(1.0, done / self.total) if self.total else 1.0
+            filled = int(round(self.width * frac))
+            self.stream.write(f"\r  [{'#' * filled}{'.' * (self.width - filled)}] {self.unit} {done}/{self.total} in "
+                              f"{elapsed:.1f} s" + (f"  {self.note}" if self.note else "") + "\033[K")
         self.stream.write("\n")
         self.stream.flush()

@@ -3,7 +3,8 @@
 Exit codes: 0 when every variant has a row (refused and crashed variants included: the
 table says which); with ``--strict``, 1 unless every variant ran and passed; 2 on a usage
 error, a base scenario that does not load, or a missing dependency (the message says what
-to install).
+to install); 130 when interrupted (Ctrl-C: the rows done are kept, and the same command
+resumes).
 """
 from __future__ import annotations
 
@@ -63,6 +64,9 @@ def sweep_command(args: argparse.Namespace) -> int:
     except SweepDependencyError as exc:
         print(f"surfctl: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # the rows done so far are written: the same command resumes
+        print("surfctl: sweep interrupted; the same command with the same --out runs the rest", file=sys.stderr)
+        return 130
     if args.strict and not bool((table["status"] == "ran").all() and table["passed"].astype(bool).all()):
         print("surfctl: not every variant ran and passed (exit 1 with --strict)", file=sys.stderr)
         return 1

@@ -85,6 +85,8 @@ def _npz_bytes(log) -> bytes:
 def run_variant_to_pipe(conn, scenario: ScenarioText, overrides: Sequence[Override], keep_log: bool,
                         kill_at_step: Optional[int]) -> None:
     """The body of a local worker process: run the variant, send the result, exit."""
+    # Ctrl-C on a terminal reaches the whole process group: the sweep's process stops the workers itself.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         conn.send(run_variant(scenario, overrides, keep_log, kill_at_step))
     finally:

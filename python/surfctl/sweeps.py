@@ -159,7 +159,7 @@ def sweep(scenario: Union[str, Path] = "paper", *, vary=None, sample=None, sampl
             run_dask(tasks, workers, on_result, scheduler)
     finally:
         if bar is not None:
-            bar.close(len(todo))
+            bar.close(counts["finished"])
         write_table()
 
     ordered = [rows[v.id] for v in variants]

@@ -6,7 +6,7 @@ import surfctl
 from surfctl import ScenarioError
 from surfctl.cli import main
 from surfctl.loading import load_scenario, parse_scenario
-from surfctl.overrides import apply_overrides, override_text, parse_assignment, parse_key, parse_value
+from surfctl.overrides import apply_overrides, override_text, parse_assignment, parse_key
 
 PAPER = str(surfctl.data_path("paper.toml"))
 

@@ -27,7 +27,7 @@ def test_a_terminal_gets_one_redrawn_line_with_rate_and_eta(monkeypatch):
     _drive(bar)
     text = out.getvalue()
     assert text.count("\r") >= 20 and text.count("\n") == 1  # the check below can fail: here it would
-    assert "ETA" in text and "runs/" in text and "done at run 20" in text
+    assert "ETA" in text and "runs/" in text and text.endswith("run 20/20 in 0.0 s\033[K\n")
 
 
 @pytest.mark.parametrize("stream,env", [
@@ -52,3 +52,14 @@ def test_anything_else_gets_plain_lines(monkeypatch, stream, env):
 
 def test_durations_read_like_a_person_writes_them():
     assert [format_duration(s) for s in (4.4, 65, 3725)] == ["4 s", "1 min 05 s", "1 h 02 min"]
+
+
+def test_a_bar_closed_early_says_how_far_it_got(monkeypatch):
+    monkeypatch.delenv("CI", raising=False)
+    monkeypatch.setenv("TERM", "xterm")
+    out = _Terminal()
+    bar = ProgressBar(stream=out, delay=0.0, unit="run")
+    bar(5, 20)
+    bar.close(5)  # interrupted at a quarter
+    last = out.getvalue().split("\r")[-1]
+    assert last.startswith("  [" + "#" * 8 + "." * 22 + "] run 5/20 in ")
