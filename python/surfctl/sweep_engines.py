@@ -111,7 +111,8 @@ def run_dask(tasks: Iterable[Task], workers: int, on_result: OnResult, scheduler
             cluster = None
             client = Client(scheduler)
         else:
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+            # On the loopback interface: a cluster for this sweep alone, reachable from nowhere else.
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                                    dashboard_address=None, silence_logs=logging.ERROR)
             client = Client(cluster)
         try:
