@@ -98,12 +98,8 @@ def summarize(log, scenario: Scenario) -> Dict[str, Any]:
 
     # ---- limits and clearances over the whole run
     if n:
-        qd = np.asarray(log.qd)
-        u_max = np.asarray(meta.get("velocity_limits"), dtype=float) if meta.get("velocity_limits") else None
-        if u_max is not None and u_max.size == qd.shape[1]:
-            out["max_joint_velocity_ratio"] = _f(np.max(np.abs(qd) / u_max[None, :]))
-        else:
-            out["max_joint_velocity_ratio"] = _f(np.max(log.max_velocity_ratio))
+        # At the physics rate: the plant's state after every sub-step (and every unlogged period).
+        out["max_joint_velocity_ratio"] = _f(np.max(log.max_substep_velocity_ratio))
         out["min_joint_limit_margin"] = _finite_min(np.asarray(log.min_joint_limit_margin))
         if has_obstacles:
             out["min_obstacle_clearance"] = _finite_min(np.asarray(log.min_obstacle_clearance))

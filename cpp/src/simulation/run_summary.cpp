@@ -55,7 +55,7 @@ RunSummary summarizeRun(const Simulation& sim, double desired_force, bool body_m
   const double period = sim.options().ode.period;
   RunSummary s;
 
-  s.max_joint_velocity_ratio = n > 0 ? log.max_velocity_ratio.head(n).maxCoeff() : kNaN;
+  s.max_joint_velocity_ratio = n > 0 ? log.max_substep_velocity_ratio.head(n).maxCoeff() : kNaN;  // every sub-step
   s.min_joint_limit_margin = minOver(log.min_joint_limit_margin, n);
   const bool has_obstacles = !sim.scene().obstacles.empty();
   const bool has_regions = !sim.scene().regions.empty();

@@ -232,7 +232,7 @@ const TaskDiagnostics& Simulation::control(double t, double& controller_us) {
   return diag;
 }
 
-void Simulation::actuate(const Period& p) {
+void Simulation::actuate(Period& p) {
   if (stopped_) return;
   switch (plant_->input()) {
     case PlantInput::JointTorque: plant_->step(torqueWithPush(p.t)); break;
@@ -240,6 +240,7 @@ void Simulation::actuate(const Period& p) {
     case PlantInput::JointRate: plant_->step(cmd_); break;
   }
   reportPlantEvents(p.t);
+  checkPlantRates(p);
 }
 
 const Eigen::VectorXd& Simulation::torqueWithPush(double t) {

@@ -29,6 +29,11 @@ void Simulation::logRow(const Period& p) {
   const TaskDiagnostics& d = *p.diag;
   const NavigationEvaluation& nav = controller_->navigation();
   const int n = model_->dof();
+  if (step_ % options_.log_every != 0 && log_.size > 0) {
+    // An unlogged period still counts for the rate limit: its row is the last one written.
+    double& row_max = log_.max_substep_velocity_ratio[log_.size - 1];
+    row_max = std::max(row_max, p.substep_velocity_ratio);
+  }
   if (step_ % options_.log_every == 0 && log_.size < log_.capacity) {
     const int k = log_.size;
     log_.time[k] = p.t;
@@ -64,6 +69,7 @@ void Simulation::logRow(const Period& p) {
     }
     log_.min_joint_limit_margin[k] = margin;
     log_.max_velocity_ratio[k] = ratio;
+    log_.max_substep_velocity_ratio[k] = std::max(ratio, p.substep_velocity_ratio);
     log_.saturated_mask[k] = p.saturated_mask;
     log_.xi_norm[k] =
         options_.controller == ControllerKind::Dynamic ? controller_->dynamic().diagnostics().xi_norm : 0.0;

@@ -1,6 +1,7 @@
 // The monitor stage of Simulation::step: the force monitor (simulation_force_monitor.cpp),
 // the clearances at the true q, and the events and limit checks of the period (the plant's
 // own events come after it has stepped: reportPlantEvents).
+#include <algorithm>
 #include <cmath>
 
 #include "simulation/simulation_period.hpp"
@@ -77,11 +78,6 @@ void Simulation::checkEvents(const Period& p) {
     addEvent(SimEventType::FirstContact, -1, penetration_, false);
   }
   for (int i = 0; i < n; ++i) {
-    const double r = std::abs(qd_true_[i]) / model_->velocityLimit()[i];
-    if (r > 1.0 + 1e-9 && !velocity_flagged_[static_cast<std::size_t>(i)]) {
-      velocity_flagged_[static_cast<std::size_t>(i)] = 1;  // first crossing per joint
-      addEvent(SimEventType::VelocityLimit, i, r, false);
-    }
     if (q_true_[i] < model_->positionLower()[i] || q_true_[i] > model_->positionUpper()[i]) {
       addEvent(SimEventType::JointLimit, i, q_true_[i], true);
       stop("a joint left its position limits");
@@ -128,6 +124,25 @@ void Simulation::reportPlantEvents(double t) {
       if (options_.stop_on_collision) stop("collision in the plant (a link or the tip touched an obstacle or the surface)");
     }
   }
+}
+
+// The rate limit is a claim about every instant, so it is checked where the physics is
+// resolved: the period's start state and the state after each of the plant's sub-steps
+// (Plant::maxVelocityRatios; the ideal plants' q̇ is linear over the period, so their ends
+// are exact). A crossing is reported once per joint, at the step whose period it happened in.
+void Simulation::checkPlantRates(Period& p) {
+  const int n = model_->dof();
+  const Eigen::VectorXd& period_max = plant_->maxVelocityRatios();
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double r = std::max(std::abs(qd_true_[i]) / model_->velocityLimit()[i], period_max[i]);
+    worst = std::max(worst, r);
+    if (r > 1.0 + 1e-9 && !velocity_flagged_[static_cast<std::size_t>(i)]) {
+      velocity_flagged_[static_cast<std::size_t>(i)] = 1;  // first crossing per joint
+      addEvent(SimEventType::VelocityLimit, i, r, false);
+    }
+  }
+  p.substep_velocity_ratio = worst;
 }
 
 void Simulation::addEvent(SimEventType type, int index, double value, bool fatal, int body_sphere, int other) {

@@ -12,6 +12,8 @@ struct Simulation::Period {
   double min_clearance = 0.0;
   int min_clearance_pair = -1;
   int saturated_mask = 0;                       ///< bit i: joint i saturated
+  /// max_i |q̇_i| / u_max,i at the period's start and after each of the plant's sub-steps
+  double substep_velocity_ratio = 0.0;
 };
 
 }  // namespace surfctl

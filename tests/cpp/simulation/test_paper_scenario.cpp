@@ -43,7 +43,7 @@ RunMetrics measure(const Simulation& sim) {
   int force_n = 0;
   const double period = sim.options().ode.period;
   for (int k = 0; k < log.size; ++k) {
-    m.max_velocity_ratio = std::max(m.max_velocity_ratio, log.max_velocity_ratio[k]);
+    m.max_velocity_ratio = std::max(m.max_velocity_ratio, log.max_substep_velocity_ratio[k]);  // every sub-step
     m.min_joint_margin = std::min(m.min_joint_margin, log.min_joint_limit_margin[k]);
     m.min_clearance = std::min(m.min_clearance, log.min_clearance[k]);
     if (log.phase[k] == static_cast<int>(TaskPhase::Stabilize)) last_stab = k;

@@ -37,6 +37,7 @@
   X(min_surface_clearance, double, One, "m", "the smallest clearance of a body sphere to the surface")               \
   X(min_joint_limit_margin, double, One, "rad or m", "the smallest distance of a joint to its position limits")      \
   X(max_velocity_ratio, double, One, "", "max over the joints of |qd_i| / u_max,i")                                  \
+  X(max_substep_velocity_ratio, double, One, "", "max over the joints of |qd_i| / u_max,i at this row's state and after every plant sub-step until the next row (the physics rate)") \
   X(saturated_mask, int, One, "", "bit i set: joint i's command saturated")                                          \
   X(controller_us, double, One, "us", "wall time of the controller step (not deterministic)")                       
 

@@ -38,7 +38,7 @@ struct Claim {
 };
 
 struct RunSummary {
-  double max_joint_velocity_ratio = 0.0;
+  double max_joint_velocity_ratio = 0.0;  ///< over every plant sub-step (log.max_substep_velocity_ratio)
   double min_joint_limit_margin = 0.0;
   double min_obstacle_clearance = 0.0;   ///< NaN without obstacles
   double min_region_clearance = 0.0;     ///< NaN without regions

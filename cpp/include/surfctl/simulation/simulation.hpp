@@ -157,7 +157,7 @@ class Simulation {
   void sense(double t);                         // the plant's truth and what the controller reads
   const TaskDiagnostics& control(double t, double& controller_us);
   void monitor(Period& p);                      // force monitor, clearances at the truth, events, limits
-  void actuate(const Period& p);                // hold the command for one period on the plant
+  void actuate(Period& p);                      // hold the command for one period on the plant
   void logRow(const Period& p);                 // one log row every log_every steps
 
   void readPlant();
@@ -165,6 +165,7 @@ class Simulation {
   void monitorForce(const TaskDiagnostics& diag, const Eigen::Vector3d& tool_point);
   void checkEvents(const Period& p);
   void reportPlantEvents(double t);
+  void checkPlantRates(Period& p);              // the joint rates at the physics rate
   const Eigen::VectorXd& torqueWithPush(double t);
   void addEvent(SimEventType type, int index, double value, bool fatal, int body_sphere = -1, int other = -1);
   void stop(const char* reason);
