@@ -72,12 +72,17 @@ void bind_control(py::module_& m) {
       .def_readwrite("rate_guard", &DynamicControllerParams::rate_guard)
       .def_readwrite("rate_guard_margin", &DynamicControllerParams::rate_guard_margin)
       .def_readwrite("period", &DynamicControllerParams::period, "s")
+      .def_readwrite("contact_speed_guard", &DynamicControllerParams::contact_speed_guard)
+      .def_readwrite("contact_stiffness", &DynamicControllerParams::contact_stiffness, "N/m")
+      .def_readwrite("contact_damping", &DynamicControllerParams::contact_damping, "N s/m")
+      .def_readwrite("contact_braking", &DynamicControllerParams::contact_braking, "m/s^2")
       .def("validate", &DynamicControllerParams::validate)
       .def("copy", [](const DynamicControllerParams& p) { return DynamicControllerParams(p); })
       .def("__repr__", [](const py::object& self) {
         return fieldRepr(self, "DynamicControllerParams",
                          {"pi2", "cross_gain", "cross_term", "cross_epsilon", "fd_step", "compensate_contact",
-                          "rate_guard", "rate_guard_margin", "period", "kinematic"});
+                          "rate_guard", "rate_guard_margin", "period", "contact_speed_guard", "contact_stiffness",
+                          "contact_damping", "contact_braking", "kinematic"});
       });
 
   // ------------------------------------------------------------------ kinematic controller
@@ -139,6 +144,8 @@ void bind_control(py::module_& m) {
       .def_readonly("n_saturated", &DynamicDiagnostics::n_saturated)
       .def_readonly("kinks", &DynamicDiagnostics::kinks)
       .def_readonly("guarded", &DynamicDiagnostics::guarded)
+      .def_readonly("contact_limited", &DynamicDiagnostics::contact_limited)
+      .def_readonly("contact_speed_limit", &DynamicDiagnostics::contact_speed_limit, "m/s, inf when not evaluated")
       .def_readonly("xi_norm", &DynamicDiagnostics::xi_norm)
       .def_readonly("V", &DynamicDiagnostics::V)
       .def_readonly("phi", &DynamicDiagnostics::phi)

@@ -1,7 +1,10 @@
 #include "surfctl/control/dynamic_controller.hpp"
+#include "surfctl/control/contact_speed_bound.hpp"
 #include "surfctl/model/format.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +26,14 @@ void DynamicControllerParams::validate() const {
     throw std::invalid_argument("DynamicControllerParams: rate_guard_margin = " + formatNumber(rate_guard_margin) +
                                 ", expected a value in [0, 1)");
   }
+  for (const auto& [field, v] : {std::pair<const char*, double>{"contact_stiffness", contact_stiffness},
+                                 {"contact_damping", contact_damping}}) {
+    if (!std::isfinite(v) || v < 0.0) {
+      throw std::invalid_argument(std::string("DynamicControllerParams: ") + field + " = " + formatNumber(v) +
+                                  ", expected a finite value >= 0");
+    }
+  }
+  positive("contact_braking", contact_braking);
   if (!std::isfinite(cross_gain) || cross_gain < 0.0) {
     throw std::invalid_argument("DynamicControllerParams: cross_gain = " + formatNumber(cross_gain) +
                                 ", expected a finite value >= 0");
@@ -53,12 +64,14 @@ DynamicController::DynamicController(std::shared_ptr<const RobotModel> model, co
   }
   const int n = dof();
   for (Eigen::VectorXd* v : {&diag_.xi, &diag_.pi1, &diag_.U, &diag_.y, &diag_.tau, &diag_.f_new, &f0_, &fp_, &fm_,
-                             &qp_, &qm_, &qdp_, &qdm_, &qdp_d_, &qdm_d_, &grad_, &c_, &g_}) {
+                             &qp_, &qm_, &qdp_, &qdm_, &qdp_d_, &qdm_d_, &grad_, &c_, &g_, &guard_lo_, &guard_hi_,
+                             &normal_q_, &normal_k_}) {
     v->setZero(n);
   }
   diag_.saturated.setZero(n);
   M_.setZero(n, n);
   J6_.setZero(6, n);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
 }
 
 void DynamicController::safeTorque(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -79,6 +92,44 @@ void DynamicController::safeTorque(const Eigen::Ref<const Eigen::VectorXd>& q,
     tau = g_;
   }
   diag_.tau = tau;
+}
+
+// The tool's speed along the surface normal at the end of the period, n_qᵀ(q̇ + T y) with
+// n_q = J_vᵀ N, is kept within the braking profile toward the surface and within ±v_c in
+// contact (contact_speed_bound.hpp), inside the guard's box. Far from the surface the profile
+// cannot bind and M is not needed.
+void DynamicController::boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                          const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  const std::optional<BeltZone>& belt = kin_.navigation().belt();
+  if (!belt) return;
+  DynamicDiagnostics& d = diag_;
+  const RobotModel& m = model();
+  const double T = params_.period, a_b = params_.contact_braking;
+  m.forwardKinematics(data_, q);
+  const BeltState contact = belt->state(m.toolPoint(data_));
+  m.toolJacobian(data_, J6_);
+  normal_q_.noalias() = J6_.topRows(3).transpose() * contact.projection.gradient;
+  const double outward_now = normal_q_.dot(qd);
+  const double outward_next = outward_now + T * normal_q_.dot(d.y);
+  // The gap one period from now at the present approach speed: the profile's distance left.
+  const double gap_next = std::max(0.0, contact.gap - T * std::max(0.0, -outward_now));
+  const bool touching = contact.gap <= 0.0;
+  if (!touching && gap_next > 0.0 && -outward_next <= std::sqrt(2.0 * a_b * gap_next)) return;
+
+  m.massMatrix(data_, q, M_);
+  llt_.compute(M_);
+  if (llt_.info() != Eigen::Success) return;  // M is positive definite for a physical model
+  normal_k_ = normal_q_;
+  llt_.solveInPlace(normal_k_);
+  const double v_c = contactSpeedLimit(normal_k_, kin_.velocityLimit(), 0.5 * params_.rate_guard_margin, T,
+                                       params_.contact_stiffness, params_.contact_damping);
+  d.contact_speed_limit = v_c;
+  const double v_approach = std::sqrt(v_c * v_c + 2.0 * a_b * gap_next);
+  const double inf = std::numeric_limits<double>::infinity();
+  // On y: aᵀy with a = n_q, between (−v_approach − n_qᵀq̇)/T and, touching, (v_c − n_qᵀq̇)/T.
+  const double s_lo = (-v_approach - outward_now) / T;
+  const double s_hi = touching ? (v_c - outward_now) / T : inf;
+  d.contact_limited = projectOntoBoxAndSlab(d.y, guard_lo_, guard_hi_, normal_q_, s_lo, s_hi);
 }
 
 const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -165,15 +216,22 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
   }
   d.y = d.U + qdd_d;
   d.guarded = 0;
+  d.contact_limited = false;
+  d.contact_speed_limit = std::numeric_limits<double>::infinity();
   if (params_.rate_guard) {
     const double T = params_.period;
     for (int i = 0; i < n; ++i) {
       const double limit = (1.0 - params_.rate_guard_margin) * u_max[i];
-      const double lo = (-limit - qd[i]) / T, hi = (limit - qd[i]) / T;
-      if (d.y[i] < lo || d.y[i] > hi) {
-        d.y[i] = std::min(std::max(d.y[i], lo), hi);
+      guard_lo_[i] = (-limit - qd[i]) / T;
+      guard_hi_[i] = (limit - qd[i]) / T;
+      if (d.y[i] < guard_lo_[i] || d.y[i] > guard_hi_[i]) {
+        d.y[i] = std::min(std::max(d.y[i], guard_lo_[i]), guard_hi_[i]);
         ++d.guarded;
       }
+    }
+    if (params_.contact_speed_guard && (params_.contact_stiffness > 0.0 || params_.contact_damping > 0.0) &&
+        params_.rate_guard_margin > 0.0) {
+      boundContactSpeed(q, qd);
     }
   }
 

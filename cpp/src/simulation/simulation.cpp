@@ -73,6 +73,10 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Scene& sce
   }
   DynamicControllerParams control = params;
   control.period = options_.ode.period;  // the rate guard looks one control period ahead
+  if (options_.plant == PlantKind::Ode) {  // the surface the guard's contact bound assumes
+    control.contact_stiffness = options_.ode.stiffness;
+    control.contact_damping = options_.ode.damping;
+  }
   controller_ = std::make_unique<SurfaceTaskController>(model_, scene_, belt, task, control);
   plant_ = makePlant(q0);
   const double T = options_.ode.period;

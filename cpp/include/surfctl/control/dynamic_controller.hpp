@@ -18,6 +18,7 @@
 // Real-time contract: construct once; step() allocates nothing and never throws. When
 // the input is not finite or the state leaves the valid set it reports a status and
 // returns the safe torque τ = G(q) − M(q) π2 q̇ (gravity held, motion braked).
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "surfctl/control/kinematic_controller.hpp"
@@ -47,6 +48,15 @@ struct DynamicControllerParams {
   /// 1 % held there with 0.5 % to spare; 2 % is the default.
   double rate_guard_margin = 0.02;
   double period = 0.0025;          ///< T, s (the control period the guard looks ahead)
+  /// The contact part of the guard (contact_speed_bound.hpp), on with the guard: it bounds the
+  /// tool's normal speed near and in contact so that the contact force's change within a period
+  /// takes at most half of the margin. It needs the surface's K_e (N/m) and c_e (N·s/m) —
+  /// Simulation sets them from the ODE plant's options; both 0 (the default, and for a plant
+  /// without contact physics) leave it off, as do rate_guard = false and rate_guard_margin = 0.
+  bool contact_speed_guard = true;
+  double contact_stiffness = 0.0;
+  double contact_damping = 0.0;
+  double contact_braking = 2.0;    ///< a_b (m/s², > 0): the deceleration of the approach profile
   void validate() const;
 };
 
@@ -58,6 +68,8 @@ struct DynamicDiagnostics {
   int n_saturated = 0;
   int kinks = 0;               ///< joints where the argmin rule picked π1_i
   int guarded = 0;             ///< joints whose y the rate guard clamped
+  bool contact_limited = false;   ///< the contact bound moved y (the tool's normal speed)
+  double contact_speed_limit = 0.0;  ///< v_c (m/s) when the contact bound was evaluated, else +inf
   double xi_norm = 0.0;
   double V = 0.0, phi = 0.0, dV_dt = 0.0;
   NavigationFactor violated = NavigationFactor::None;
@@ -103,6 +115,7 @@ class DynamicController {
   int dof() const { return model().dof(); }
 
  private:
+  void boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
   void safeTorque(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                   Eigen::Ref<Eigen::VectorXd> tau);
 
@@ -111,7 +124,9 @@ class DynamicController {
   DynamicControllerParams params_;
   DynamicDiagnostics diag_;
   Eigen::VectorXd f0_, fp_, fm_, qp_, qm_, qdp_, qdm_, qdp_d_, qdm_d_, grad_, c_, g_;
+  Eigen::VectorXd guard_lo_, guard_hi_, normal_q_, normal_k_;  // the rate guard's box; J_vᵀN, M⁻¹J_vᵀN
   Eigen::MatrixXd M_, J6_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
 }  // namespace surfctl
