@@ -73,6 +73,10 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Scene& sce
   }
   DynamicControllerParams control = params;
   control.period = options_.ode.period;  // the rate guard looks one control period ahead
+  if (options_.plant == PlantKind::Ode) {  // the surface the guard's contact bound assumes
+    control.contact_stiffness = options_.ode.stiffness;
+    control.contact_damping = options_.ode.damping;
+  }
   controller_ = std::make_unique<SurfaceTaskController>(model_, scene_, belt, task, control);
   plant_ = makePlant(q0);
   const double T = options_.ode.period;
@@ -232,7 +236,7 @@ const TaskDiagnostics& Simulation::control(double t, double& controller_us) {
   return diag;
 }
 
-void Simulation::actuate(const Period& p) {
+void Simulation::actuate(Period& p) {
   if (stopped_) return;
   switch (plant_->input()) {
     case PlantInput::JointTorque: plant_->step(torqueWithPush(p.t)); break;
@@ -240,6 +244,7 @@ void Simulation::actuate(const Period& p) {
     case PlantInput::JointRate: plant_->step(cmd_); break;
   }
   reportPlantEvents(p.t);
+  checkPlantRates(p);
 }
 
 const Eigen::VectorXd& Simulation::torqueWithPush(double t) {
