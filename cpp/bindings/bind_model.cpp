@@ -128,6 +128,42 @@ void bind_model(py::module_& m) {
           },
           py::arg("q"), py::arg("link"))
       .def(
+          "link_poses",
+          [](const RobotModel& self, const py::object& q) {
+            const Eigen::VectorXd qv = vectorArg(q, self.dof(), "q");
+            self.checkConfiguration(qv);
+            RobotData& data = scratchData(self);
+            self.forwardKinematics(data, qv);
+            const int n = static_cast<int>(self.links().size());
+            py::array_t<double> out({n, 4, 4});
+            auto view = out.mutable_unchecked<3>();
+            for (int i = 0; i < n; ++i) {
+              const Eigen::Matrix4d T = self.linkPose(data, i).matrix();
+              for (int r = 0; r < 4; ++r)
+                for (int c = 0; c < 4; ++c) view(i, r, c) = T(r, c);
+            }
+            return out;
+          },
+          py::arg("q"), "(links x 4 x 4) world poses of every link of the chain, in link_names order (one FK)")
+      .def(
+          "collision_shapes",
+          [](const RobotModel& self, const std::string& link) {
+            static const char* const kNames[] = {"sphere", "box", "cylinder", "mesh"};
+            py::list out;
+            for (const CollisionShape& s : self.links()[self.linkIndex(link)].collisions) {
+              py::dict d;
+              d["type"] = kNames[static_cast<int>(s.type)];
+              d["pose"] = Eigen::Matrix4d(s.link_T_shape.matrix());
+              d["size"] = Eigen::Vector3d(s.size);
+              d["mesh_filename"] = s.mesh_filename;
+              out.append(d);
+            }
+            return out;
+          },
+          py::arg("link"),
+          "the link's URDF <collision> shapes as dicts: type ('sphere', 'box', 'cylinder', 'mesh'), pose (4x4 in "
+          "the link frame), size (sphere: radius; box: edges; cylinder: radius, length along z), mesh_filename")
+      .def(
           "jacobian",
           [](const RobotModel& self, const py::object& q) {
             const Eigen::VectorXd qv = vectorArg(q, self.dof(), "q");
