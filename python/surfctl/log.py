@@ -80,7 +80,8 @@ class Log:
 
     Metadata (attribute ``meta``): period, dof, pair_names, velocity_limits,
     position_lower/upper, events (list of dicts), contact_step, mode_switch_step,
-    finished, stopped, stop_reason, wall_time, desired_force, delta, eps_d.
+    finished, stopped, stop_reason, wall_time, desired_force, delta, eps_d, scenario_spec (the
+    resolved scenario, :meth:`surfctl.Scenario.from_dict` rebuilds it).
     """
 
     def __init__(self, arrays: Dict[str, np.ndarray], meta: Dict[str, Any]):

@@ -253,6 +253,7 @@ class Simulation:
             "q0": self.q0.tolist(), "q_target": self.q_target.tolist(),
             "path_duration": float(self.lifted.duration) if self.lifted is not None else None,
             "body_model": self.body_report,
+            "scenario_spec": s.to_dict(),  # the whole resolved scenario: a saved log can be replayed
         }
         return Log(arrays, meta)
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any, Dict, Optional, Sequence, Tuple
+from typing import Any, Dict, Optional, Sequence, Tuple, Union, get_args, get_origin, get_type_hints
 
 from . import _format
 from .errors import ScenarioError
@@ -281,6 +281,15 @@ class Scenario:
         """A plain dict (JSON-serializable) of every resolved field."""
         return dataclasses.asdict(self)
 
+    @classmethod
+    def from_dict(cls, data: Dict[str, Any]) -> "Scenario":
+        """The scenario of a :meth:`to_dict` dict, also after a JSON round trip (lists become tuples).
+
+        For scenarios a program saved itself (a log's ``meta['scenario_spec']``): the values are
+        taken as resolved, not read again like a file (that is :mod:`surfctl.read_scenario`).
+        """
+        return _dataclass_from_dict(cls, data, "scenario")
+
 
 SURFACE_TYPES = ("ellipsoid", "sphere", "plane", "cylinder")
 PATH_TYPES = ("ellipse", "raster", "none")
@@ -301,3 +310,33 @@ def check_consistency(s: Scenario) -> None:
         raise ScenarioError("controller.type", f'got "{s.controller.type}" with plant.type = "{s.plant.type}"; '
                             'expected controller "kinematic" with plant "kinematic" (a velocity-controlled robot), '
                             'controller "dynamic" with plant "ode" or "double_integrator"', s.source)
+
+
+def _value_from_json(tp: Any, value: Any, where: str) -> Any:
+    if value is None:
+        return None
+    if dataclasses.is_dataclass(tp):
+        return _dataclass_from_dict(tp, value, where)
+    origin, args = get_origin(tp), get_args(tp)
+    if origin is Union:
+        return _value_from_json(next(a for a in args if a is not type(None)), value, where)
+    if origin is tuple and isinstance(value, (list, tuple)):
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_value_from_json(args[0], v, f"{where}[{i}]") for i, v in enumerate(value))
+        return tuple(_value_from_json(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, value)))
+    return value
+
+
+def _dataclass_from_dict(cls: Any, data: Any, where: str) -> Any:
+    if not isinstance(data, dict):
+        raise ScenarioError(where, f"got {_format.value(data)}, expected a table of {cls.__name__} fields")
+    hints = get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - names)
+    if unknown:
+        raise ScenarioError(f"{where}.{unknown[0]}", f"unknown field of {cls.__name__}")
+    missing = [f.name for f in dataclasses.fields(cls) if f.name not in data
+               and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]
+    if missing:
+        raise ScenarioError(f"{where}.{missing[0]}", f"missing field of {cls.__name__}")
+    return cls(**{k: _value_from_json(hints[k], v, f"{where}.{k}") for k, v in data.items()})
