@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages surfctl builds against; does nothing when all are there.
 set -euo pipefail
-packages=(build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev liburdfdom-dev libode-dev libtomlplusplus-dev libgtest-dev libbenchmark-dev)
+packages=(build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev liburdfdom-dev libode-dev libtomlplusplus-dev libgtest-dev libbenchmark-dev
+          chromium)  # chromium: the replay's browser tests (tests/python/test_replay.py)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

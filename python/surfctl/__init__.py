@@ -16,7 +16,7 @@ The modules are layers; each imports only modules of the layers above it in this
 7. ``setup_checks`` (checks that need the robot and the geometry)
 8. ``loading`` (``load_scenario``: read, then check)
 9. ``log``, ``progress`` -> ``simulation``
-10. ``summary``, ``plots`` -> ``robustness``
+10. ``summary``, ``plots``, ``replay_scene`` -> ``robustness``, ``replay`` (the 3-D replay page)
 11. ``cli``, then the package itself and ``__main__``
 """
 from ._core import (

@@ -18,7 +18,7 @@ from .errors import ScenarioError
 from .models import data_path
 from .spec import FaultSpec, ForceMonitorSpec, ObstacleSpec, Scenario, SensorFaultSpec, SurfaceSpec
 
-__all__ = ["rpy_matrix", "build_model", "build_surface", "build_obstacle", "build_belt", "build_body_model",
+__all__ = ["rpy_matrix", "urdf_path", "build_model", "build_surface", "build_obstacle", "build_belt", "build_body_model",
            "body_model_report", "build_scene",
            "build_params", "build_options", "build_faults", "build_force_monitor", "build_path",
            "build_lifting_options", "NAVIGATION_PARAMETERS", "KINEMATIC_PARAMETERS", "DYNAMIC_PARAMETERS"]
@@ -51,10 +51,15 @@ def _pose(position: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
     return T
 
 
+def urdf_path(s: Scenario) -> str:
+    """The URDF file of the scenario's robot ("pa10": the shipped one)."""
+    return str(data_path("pa10.urdf")) if s.robot.urdf == "pa10" else s.robot.urdf
+
+
 def build_model(s: Scenario) -> _core.RobotModel:
     """The RobotModel of the scenario: URDF chain, tool offset, base placement, limit overrides."""
     r = s.robot
-    path = str(data_path("pa10.urdf")) if r.urdf == "pa10" else r.urdf
+    path = urdf_path(s)
     if r.urdf != "pa10" and not Path(path).exists():
         raise FileNotFoundError(f"URDF file {path!r} does not exist")
     try:

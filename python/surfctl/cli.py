@@ -2,8 +2,10 @@
 
     surfctl model [pa10 | URDF BASE TOOL]   print a robot model summary
     surfctl run SCENARIO --out DIR          run a scenario ("paper" or a TOML file): summary.json,
-                                            log.npz, log.csv and the figures in DIR, the claims table
+                                            log.npz, log.csv, the figures and replay.html in DIR,
+                                            the claims table
     surfctl check SCENARIO                  validate a scenario and print what it resolves to
+    surfctl replay LOG.npz [--out FILE]     the animated 3-D replay of a saved run (one HTML file)
 
 Exit codes: 0 when the command completed and, for ``run``, every applicable claim holds;
 1 when a run's applicable claim fails (``--no-fail`` keeps 0: the table still says which);
@@ -113,10 +115,37 @@ def _run(args) -> int:
     if not args.no_plots:
         files = plot_all(log, out, sim=sim)
         print(f"figures ({len(files)}) in {out}/: " + ", ".join(Path(p).name for p in files.values()))
+    if not args.no_replay:
+        _write_run_replay(out / "replay.html", log, sim)
     if not summary["passed"] and not args.no_fail:
         failed = [c["name"] for c in summary["claims"] if c["status"] == "fail"]
         print(f"surfctl: claims failed: {', '.join(failed)} (exit 1; --no-fail exits 0)", file=sys.stderr)
         return 1
+    return 0
+
+
+# ---------------------------------------------------------------- the replay (surfctl/replay.py)
+def _write_run_replay(path: Path, log, sim) -> None:
+    from .build import urdf_path
+    from .replay import write_replay
+
+    write_replay(path, log, sim.model, sim.scene, sim.belt, urdf_path=urdf_path(sim.scenario))
+    print(f"replay: {path} (open it in a browser; add #t=SECONDS to open it paused at that time)")
+
+
+def _add_replay_parser(sub) -> None:
+    p = sub.add_parser("replay", help="write the animated 3-D replay (one HTML file) of a saved log")
+    p.add_argument("log", help="a log.npz written by `surfctl run` (it carries its scenario)")
+    p.add_argument("--out", default=None, help="the HTML file to write (default: replay.html beside the log)")
+    p.add_argument("--rate", type=float, default=50.0, metavar="HZ", help="frames per simulated second (default 50)")
+
+
+def _replay(args) -> int:
+    from .replay import write_replay_from_log
+
+    out = Path(args.out) if args.out else Path(args.log).parent / "replay.html"
+    path = write_replay_from_log(args.log, out, rate_hz=args.rate)
+    print(f"replay: {path} ({path.stat().st_size / 1e6:.1f} MB)")
     return 0
 
 
@@ -132,12 +161,14 @@ def main(argv: list[str] | None = None) -> int:
     p_run.add_argument("--out", default=None, help="output directory (default: ./surfctl-<scenario name>)")
     _add_overrides(p_run)
     p_run.add_argument("--no-plots", action="store_true", help="skip the figures")
+    p_run.add_argument("--no-replay", action="store_true", help="skip replay.html (the 3-D replay)")
     p_run.add_argument("--no-progress", action="store_true", help="no progress bar")
     p_run.add_argument("--no-fail", action="store_true",
                        help="exit 0 even when a claim fails (the claims table still says which)")
     p_check = sub.add_parser("check", help="validate a scenario and print what it resolves to")
     p_check.add_argument("scenario", help="'paper' or a scenario TOML file")
     _add_overrides(p_check)
+    _add_replay_parser(sub)
     args = parser.parse_args(argv)
 
     try:
@@ -153,6 +184,8 @@ def main(argv: list[str] | None = None) -> int:
             return _check(args)
         elif args.command == "run":
             return _run(args)
+        elif args.command == "replay":
+            return _replay(args)
     except (ValueError, FileNotFoundError) as exc:
         print(f"surfctl: error: {exc}", file=sys.stderr)
         return 2

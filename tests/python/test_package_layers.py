@@ -26,8 +26,8 @@ LAYERS: List[List[str]] = [
     ["loading"],                        # load_scenario: read, then check
     ["log", "progress"],                # the log and its fields; the progress bar
     ["simulation"],                     # the runnable scenario
-    ["summary", "plots"],               # a run against the paper's claims; its figures
-    ["robustness"],                     # the fault cases
+    ["summary", "plots", "replay_scene"],  # a run against the paper's claims; its figures; a replay's scene
+    ["robustness", "replay"],           # the fault cases; the 3-D replay page
     ["cli"],                            # the surfctl command
     ["__init__", "__main__"],           # the package's names; python -m surfctl
 ]
