@@ -269,3 +269,14 @@ def test_the_page_draws_in_a_browser_without_errors(page, tmp_path):
         assert len(colours) > 200  # shaded geometry, not a blank canvas
     moved = np.abs(images[0] - images[1]).max(axis=-1) > 0.1
     assert moved.mean() > 0.005, f"only {moved.mean():.4f} of the canvas changed between t = 0 and t = 12 s"
+
+
+def test_surfctl_run_writes_the_replay_beside_the_figures(tmp_path, capsys):
+    assert main(["run", "paper", "--max-duration", "1", "--out", str(tmp_path), "--no-plots", "--no-fail",
+                 "--no-progress"]) == 0
+    data = replay.read_replay_data((tmp_path / "replay.html").read_text(encoding="utf-8"))
+    assert data["frames"]["time"][-1] == pytest.approx(1.0, abs=0.01) and data["scenario"] == "paper"
+    assert "replay: " in capsys.readouterr().out
+    assert main(["run", "paper", "--max-duration", "0.1", "--out", str(tmp_path / "none"), "--no-plots",
+                 "--no-fail", "--no-progress", "--no-replay"]) == 0
+    assert not (tmp_path / "none" / "replay.html").exists()
