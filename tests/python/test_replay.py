@@ -47,7 +47,7 @@ def test_the_paper_replay_is_small(paper_run, page):
     assert sim.finished and (log.phase == TaskPhase.TRACK).any()  # the whole run, Track included
     size = page.stat().st_size
     assert size <= 10e6  # the bound
-    assert size <= 2.5e6, f"{size / 1e6:.2f} MB: the page grew (measured 1.68 MB)"
+    assert size <= 2.5e6, f"{size / 1e6:.2f} MB: the page grew (measured 1.66 MB)"
 
 
 def _pose(entry, i):
