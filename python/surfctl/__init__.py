@@ -17,7 +17,7 @@ The modules are layers; each imports only modules of the layers above it in this
 7. ``setup_checks`` (checks that need the robot and the geometry)
 8. ``loading`` (``load_scenario``: read, then check), ``sweep_variants``
 9. ``log``, ``progress`` -> ``simulation``
-10. ``summary``, ``plots`` -> ``robustness``, ``sweep_run`` (one variant)
+10. ``summary``, ``plots``, ``replay_scene`` -> ``robustness``, ``replay`` (the 3-D replay page), ``sweep_run`` (one variant)
 11. ``sweep_engines``, ``sweep_results``, ``sweep_plot`` -> ``sweeps`` (``surfctl.sweep``) -> ``sweep_cli``
 12. ``cli``, then the package itself and ``__main__``
 """

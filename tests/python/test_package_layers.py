@@ -26,8 +26,8 @@ LAYERS: List[List[str]] = [
     ["loading", "sweep_variants"],      # load_scenario: read, then check; a sweep's variants
     ["log", "progress"],                # the log and its fields; the progress bar
     ["simulation"],                     # the runnable scenario
-    ["summary", "plots"],               # a run against the paper's claims; its figures
-    ["robustness", "sweep_run"],        # the fault cases; one variant of a sweep, where a worker runs it
+    ["summary", "plots", "replay_scene"],  # a run against the paper's claims; its figures; a replay's scene
+    ["robustness", "replay", "sweep_run"],  # the fault cases; the 3-D replay page; one sweep variant, where a worker runs it
     ["sweep_engines", "sweep_results", "sweep_plot"],  # local processes or Dask; rows and files; sweep.png
     ["sweeps"],                         # surfctl.sweep: variants -> engine -> table
     ["sweep_cli"],                      # surfctl sweep
