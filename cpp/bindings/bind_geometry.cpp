@@ -45,6 +45,17 @@ std::string vec(const Eigen::Vector3d& v) {
   return s.str();
 }
 
+// (values (count,), gradients (count, 3)) of a BorderInsets.
+py::tuple insetsTuple(const BorderInsets& e) {
+  Eigen::VectorXd values(e.count);
+  Eigen::MatrixXd gradients(e.count, 3);
+  for (int i = 0; i < e.count; ++i) {
+    values[i] = e.value[static_cast<std::size_t>(i)];
+    gradients.row(i) = e.gradient[static_cast<std::size_t>(i)].transpose();
+  }
+  return py::make_tuple(values, gradients);
+}
+
 const char* regionName(BeltRegion r) {
   switch (r) {
     case BeltRegion::Outside: return "OUTSIDE";
@@ -279,6 +290,16 @@ void bind_geometry(py::module_& m) {
           "signed_distance_gradient",
           [](const Surface& s, const py::object& p) { return s.signedDistanceGradient(vector3Arg(p, "p")); },
           py::arg("p"))
+      .def(
+          "border_insets",
+          [](const Surface& s, const py::object& p) { return insetsTuple(s.borderInsets(vector3Arg(p, "p"))); },
+          py::arg("p"), "(e, grad_e): how far inside each border edge the foot of p lies; empty for a closed surface")
+      .def(
+          "distance_to_border",
+          [](const Surface& s, const py::object& p) { return s.distanceToBorder(vector3Arg(p, "p")); }, py::arg("p"),
+          "distance from p to the border curve (inf for a closed surface)")
+      .def("solid_half_thickness", &Surface::solidHalfThickness,
+           "depth below the surface within which the surface is the nearest part of its solid")
       .def("min_radius_of_curvature", &Surface::minRadiusOfCurvature,
            "rho_m: smallest principal radius of curvature (inf for a plane)")
       .def("param_bounds", &Surface::paramBounds)
@@ -312,14 +333,20 @@ void bind_geometry(py::module_& m) {
            py::arg("inner"), py::arg("offset"))
       .def_property_readonly("offset", [](const TranslatedSurface& s) { return Eigen::Vector3d(s.offset()); });
 
-  py::class_<Plane, Surface>(m, "Plane", "Rectangular patch in the x-y plane of pose (4x4), normal = pose z axis")
-      .def(py::init([](const py::object& pose, double hu, double hv) { return Plane(poseArg(pose, "pose"), hu, hv); }),
-           py::arg("pose"), py::arg("half_extent_u"), py::arg("half_extent_v"))
+  py::class_<Plane, Surface>(m, "Plane",
+                             "Rectangular patch in the x-y plane of pose (4x4), normal = pose z axis; the top face "
+                             "of a slab of the given thickness behind it")
+      .def(py::init([](const py::object& pose, double hu, double hv, double thickness) {
+             return Plane(poseArg(pose, "pose"), hu, hv, thickness);
+           }),
+           py::arg("pose"), py::arg("half_extent_u"), py::arg("half_extent_v"),
+           py::arg("thickness") = Plane::kDefaultThickness)
+      .def_property_readonly("thickness", &Plane::thickness)
       .def_property_readonly("pose", [](const Plane& p) { return Eigen::Matrix4d(p.pose().matrix()); })
       .def_property_readonly("half_extent_u", &Plane::halfExtentU)
       .def_property_readonly("half_extent_v", &Plane::halfExtentV);
 
-  py::class_<Cylinder, Surface>(m, "Cylinder", "Finite cylindrical wall (no caps), axis = pose z axis")
+  py::class_<Cylinder, Surface>(m, "Cylinder", "Finite cylindrical wall, axis = pose z axis; the side of a solid capped cylinder")
       .def(py::init([](const py::object& pose, double radius, double half_length) {
              return Cylinder(poseArg(pose, "pose"), radius, half_length);
            }),
@@ -339,6 +366,7 @@ void bind_geometry(py::module_& m) {
       .def_property_readonly("grad_h", [](const BeltState& s) { return Eigen::Vector3d(s.grad_h); })
       .def_property_readonly("gap", [](const BeltState& s) { return s.gap; })
       .def_property_readonly("penetration", [](const BeltState& s) { return s.penetration; })
+      .def_property_readonly("border_clearance", [](const BeltState& s) { return s.border_clearance; })
       .def_property_readonly("projection", [](const BeltState& s) { return s.projection; })
       .def_property_readonly("region", [](const BeltState& s) { return s.region; })
       .def("__repr__", [](const BeltState& s) {
@@ -361,7 +389,19 @@ void bind_geometry(py::module_& m) {
       .def("h_gradient", [p3](const BeltZone& z, const py::object& p) { return z.hGradient(p3(p)); }, py::arg("p"))
       .def("state", [p3](const BeltZone& z, const py::object& p) { return z.state(p3(p)); }, py::arg("p"))
       .def("region", [p3](const BeltZone& z, const py::object& p) { return z.region(p3(p)); }, py::arg("p"))
-      .def("region_of", &BeltZone::regionOf, py::arg("h"))
+      .def("region_of", &BeltZone::regionOf, py::arg("h"), "the region of a level, ignoring a border")
+      .def_property_readonly("lateral_margin", &BeltZone::lateralMargin, "m = delta + eps_d: the belt ends m inside a border")
+      .def_property_readonly("border_margin", &BeltZone::borderMargin,
+                             "m + delta: targets, paths and starts must stay this far inside a border")
+      .def(
+          "border_clearances", [p3](const BeltZone& z, const py::object& p) { return insetsTuple(z.borderClearances(p3(p))); },
+          py::arg("p"), "(c, grad_c): border insets minus the lateral margin")
+      .def(
+          "border_problem", [p3](const BeltZone& z, const py::object& p) { return z.borderProblem(p3(p)); },
+          py::arg("p"), "'' when the surface point p keeps the border margin, else why not")
+      .def(
+          "start_border_problem", [](const BeltZone& z, const py::object& p) { return z.startBorderProblem(vector3Arg(p, "tip")); },
+          py::arg("tip"), "'' when the tip centre is at least the border margin from the border curve, else why not")
       .def("g_prime", &BeltZone::gPrime, py::arg("s1"), py::arg("s2"), "g - eps_d N (tip's deepest point at h = delta)")
       .def("g1", &BeltZone::g1, py::arg("s1"), py::arg("s2"), "g - (delta + eps_d) N (h = 0)")
       .def("g2", &BeltZone::g2, py::arg("s1"), py::arg("s2"), "g + (delta - eps_d) N (h = 2 delta)")

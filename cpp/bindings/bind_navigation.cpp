@@ -27,6 +27,7 @@ void bind_navigation(py::module_& m) {
       .value("SINGULARITY", NavigationFactor::Singularity)
       .value("OBSTACLE", NavigationFactor::Obstacle)
       .value("BELT", NavigationFactor::Belt)
+      .value("BORDER", NavigationFactor::Border)
       .value("DENOMINATOR", NavigationFactor::Denominator)
       .def_property_readonly("description", [](NavigationFactor f) { return std::string(toString(f)); });
 

@@ -17,6 +17,7 @@
 #include "struct_helpers.hpp"
 #include "surfctl/geometry/belt_zone.hpp"
 #include "surfctl/reference/joint_trajectory.hpp"
+#include "surfctl/reference/path_border.hpp"
 #include "surfctl/reference/path_lifting.hpp"
 #include "surfctl/geometry/scene.hpp"
 #include "surfctl/reference/surface_ik.hpp"
@@ -353,6 +354,8 @@ void bind_reference(py::module_& m) {
         o << "<PathClearance min_clearance=" << c.min_clearance << " u=" << c.u << " (" << c.what << ")>";
         return o.str();
       });
+  m.def("path_border_problem", &pathBorderProblem, py::arg("belt"), py::arg("path"), py::arg("samples") = 200,
+        "'' when the path keeps the belt's border margin everywhere, else why not (docs/geometry.md, Open surfaces)");
   m.def("path_tip_clearance", &pathTipClearance, py::arg("scene"), py::arg("belt"), py::arg("path"),
         py::arg("samples") = 1000);
   m.def("shrink_ellipse_to_clear", &shrinkEllipseToClear, py::arg("scene"), py::arg("belt"), py::arg("path"),

@@ -9,6 +9,8 @@ file is loaded. Every failure is a :class:`ScenarioError` naming the TOML field,
 what was expected:
 
 * ``task.target`` more than :data:`TARGET_TOLERANCE` from the surface;
+* ``task.target`` (closest point), ``task.start_*`` (tip centre) or ``task.path`` (every
+  sample) within the border margin 2δ + ε_d of a bounded surface (docs/geometry.md, "Open surfaces");
 * ``obstacles[i]`` overlapping the surface or the robot base;
 * ``robot.base_position`` with the base inside the surface;
 * ``task.start_joints`` (or ``task.start_tool_position``) whose start configuration puts a
@@ -159,13 +161,13 @@ def _ellipsoid_samples(shape: _core.Ellipsoid, n1: int = 36, n2: int = 19):
                 break  # one sample at a pole
 
 
-def _obstacle_surface_overlap(ob: _core.EllipsoidObstacle, surface: _core.Surface, closed: bool):
+def _obstacle_surface_overlap(ob: _core.EllipsoidObstacle, surface: _core.Surface):
     """(depth, surface point) of a surface point inside the obstacle, or None.
 
     Candidates: the closest surface points of the obstacle's centre and of a grid on its
-    boundary (a surface crossing the obstacle has such a point inside it). For a closed
-    surface an obstacle entirely inside the solid overlaps too (depth = its deepest
-    boundary sample, point = that sample).
+    boundary (a surface crossing the obstacle has such a point inside it). An obstacle
+    entirely inside the surface's solid (docs/geometry.md, "Open surfaces") overlaps too (depth =
+    its deepest boundary sample, point = that sample).
     """
     shape = ob.shape
     samples = [np.asarray(shape.center)] + list(_ellipsoid_samples(shape))
@@ -177,12 +179,11 @@ def _obstacle_surface_overlap(ob: _core.EllipsoidObstacle, surface: _core.Surfac
             worst = (c, g)
     if worst is not None:
         return -worst[0], worst[1]
-    if closed:
-        d = [(float(surface.signed_distance(p)), p) for p in samples[1:]]
-        inside = [x for x in d if x[0] <= 0.0]
-        if inside:
-            depth, p = min(inside, key=lambda x: x[0])
-            return -depth, p
+    d = [(float(surface.signed_distance(p)), p) for p in samples[1:]]
+    inside = [x for x in d if x[0] <= 0.0]
+    if inside:
+        depth, p = min(inside, key=lambda x: x[0])
+        return -depth, p
     return None
 
 
@@ -195,10 +196,10 @@ def _base_spheres(model: _core.RobotModel, scene: _core.Scene):
 def check_obstacles(s: Scenario, model: _core.RobotModel, surface: _core.Surface, scene: _core.Scene) -> None:
     """No obstacle overlaps the surface or the robot base; the base is not inside the surface."""
     src = s.source
-    closed = s.surface.type in ("ellipsoid", "sphere")
     obstacles = list(scene.obstacles)
     for i, ob in enumerate(obstacles):
-        hit = _obstacle_surface_overlap(ob, surface, closed)
+        # Every surface bounds a solid (a patch its slab, a wall its capped cylinder).
+        hit = _obstacle_surface_overlap(ob, surface)
         if hit is not None:
             depth, g = hit
             o = s.obstacles[i]
@@ -349,10 +350,28 @@ def check_contact_resolution(sim) -> None:
                       "plant.substeps)", stacklevel=2)
 
 
+def check_border(s: Scenario, model: _core.RobotModel, surface: _core.Surface, belt: _core.BeltZone) -> None:
+    """A bounded surface's belt ends before its border: the target and the start keep the border margin."""
+    target = np.array(s.task.target, dtype=float)
+    why = belt.border_problem(np.asarray(surface.project(target).point))
+    if why:
+        raise ScenarioError("task.target", f"got {vector(s.task.target)}: {why}", s.source)
+    if s.task.start_joints is not None:
+        field, given = "task.start_joints", np.array(s.task.start_joints, dtype=float)
+        tip = np.asarray(model.forward_kinematics(given))[:3, 3]
+    else:
+        field, given = "task.start_tool_position", np.array(s.task.start_tool_position, dtype=float)
+        tip = given
+    why = belt.start_border_problem(tip)
+    if why:
+        raise ScenarioError(field, f"got {vector(given)}: {why}", s.source)
+
+
 def check_scene_setup(sim) -> None:
-    """Simulation.__init__, before the start and target IK: the target, obstacles, base and a given start."""
+    """Simulation.__init__, before the start and target IK: the target, border, obstacles, base and a given start."""
     s = sim.scenario
     check_target(s, sim.surface)
+    check_border(s, sim.model, sim.surface, sim.belt)
     check_scene(s, sim.model, sim.surface, sim.scene)
 
 

@@ -112,6 +112,9 @@ class Simulation:
         if s.task.path.type != "none":
             try:
                 self.path = build_path(s, np.asarray(self.target.params))
+                why = _core.path_border_problem(self.belt, self.path)
+                if why:
+                    raise ValueError(why)
                 self.lifted = _core.lift_path_detailed(self.model, self.scene, self.belt, self.path, self.q_target,
                                                        build_lifting_options(s))
             except (RuntimeError, ValueError) as exc:

@@ -381,7 +381,10 @@ def test_obstacle_through_a_plane_patch(paper_dict):
     with pytest.raises(ScenarioError) as info:
         check([0.3, -0.3, -0.58])
     assert info.value.field == "obstacles[0]" and "overlaps the surface" in str(info.value)
-    check([0.3, -0.3, -0.8])  # under the patch, clear of it: fine
+    with pytest.raises(ScenarioError) as info:
+        check([0.3, -0.3, -0.8])  # on the back of the patch's 0.2 m slab
+    assert info.value.field == "obstacles[0]" and "overlaps the surface" in str(info.value)
+    check([0.3, -0.3, -0.9])  # under the slab, clear of it: fine
     check([0.6, -0.3, -0.6])  # beside the patch, in its plane: fine
 
 

@@ -28,6 +28,7 @@
 
 // reference
 #include "surfctl/reference/joint_trajectory.hpp"
+#include "surfctl/reference/path_border.hpp"
 #include "surfctl/reference/path_lifting.hpp"
 #include "surfctl/reference/surface_ik.hpp"
 #include "surfctl/reference/surface_path.hpp"

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -139,8 +140,14 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
   d.transition = ModeSwitch::Transition::None;
   model_->forwardKinematics(data_, q);
   const Eigen::Vector3d tip = model_->toolPoint(data_);
-  d.h = tip.allFinite() ? belt_.h(tip) : 0.0;
-  if (d.phase != TaskPhase::Done) d.transition = modes_.update(d.h);
+  const BeltState belt_state = tip.allFinite() ? belt_.state(tip) : BeltState{};
+  d.h = belt_state.h;
+  // Mode B only starts where the belt exists: not over a bounded surface's border margin
+  // (its border factor would be ≤ 0 there, docs/navigation.md §1).
+  const bool beyond_border = modes_.mode() == NavigationMode::A && !(belt_state.border_clearance > 0.0);
+  if (d.phase != TaskPhase::Done) {
+    d.transition = modes_.update(beyond_border ? std::numeric_limits<double>::infinity() : d.h);
+  }
   d.mode = modes_.mode();
 
   auto enter = [&](TaskPhase next) {

@@ -1,6 +1,7 @@
 #include "surfctl/geometry/belt_zone.hpp"
 #include "surfctl/model/format.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -30,6 +31,13 @@ BeltZone::BeltZone(const Surface& surface, double delta, double eps_d, double ti
                                 fmt(eps_d + delta) + ", expected eps_d + delta < " + rho_text +
                                 ", so that the inner offset g1 stays regular");
   }
+  const double depth = delta + eps_d - tip_radius;
+  if (!(depth < surface.solidHalfThickness())) {
+    throw std::invalid_argument("BeltZone: delta + eps_d - tip_radius = " + fmt(depth) +
+                                " (the deepest tip centre of the belt), expected < " +
+                                fmt(surface.solidHalfThickness()) + ", half the thickness of the " +
+                                surface.typeName() + "'s solid, so the belt never reaches the solid's far side");
+  }
   surface_ = surface.clone();
 }
 
@@ -56,8 +64,43 @@ BeltState BeltZone::state(const Eigen::Vector3d& p) const {
   s.penetration = -s.gap;
   s.h = s.gap + delta_ + eps_d_;
   s.grad_h = s.projection.gradient;
+  s.border_clearance = borderClearances(p).smallest();
   s.region = regionOf(s.h);
+  // The belt ends at the lateral margin; what is deeper than g1 stays Inside.
+  if (s.border_clearance < 0.0 && s.region != BeltRegion::Inside) s.region = BeltRegion::Outside;
   return s;
+}
+
+BorderInsets BeltZone::borderClearances(const Eigen::Vector3d& p) const {
+  BorderInsets c = surface_->borderInsets(p);
+  for (int i = 0; i < c.count; ++i) c.value[static_cast<std::size_t>(i)] -= lateralMargin();
+  return c;
+}
+
+namespace {
+
+// Distances in these messages to 0.1 mm: "0.05", not the last bits of a subtraction.
+std::string roundedMetres(double metres) { return fmt(std::round(metres * 1e4) / 1e4); }
+
+std::string marginText(const BeltZone& z) {
+  return "the border margin 2*delta + eps_d = " + fmt(z.borderMargin()) + " m (the belt zone ends delta + eps_d = " +
+         fmt(z.lateralMargin()) + " m inside the border, docs/geometry.md, Open surfaces)";
+}
+
+}  // namespace
+
+std::string BeltZone::borderProblem(const Eigen::Vector3d& p) const {
+  const double inset = surface_->borderInsets(p).smallest();
+  if (inset >= borderMargin()) return "";
+  return "its closest surface point lies " + roundedMetres(inset) + " m inside the " + surface_->typeName() +
+         "'s border (negative: beyond it); expected at least " + marginText(*this);
+}
+
+std::string BeltZone::startBorderProblem(const Eigen::Vector3d& tip) const {
+  const double d = surface_->distanceToBorder(tip);
+  if (d >= borderMargin()) return "";
+  return "the tip centre is " + roundedMetres(d) + " m from the " + surface_->typeName() +
+         "'s border; expected at least " + marginText(*this);
 }
 
 double BeltZone::h(const Eigen::Vector3d& p) const {

@@ -46,23 +46,55 @@ Projection Cylinder::projectPoint(const Eigen::Vector3d& p) const {
   const double cu = rho > 0.0 ? q.x() / rho : 1.0;
   const double su = rho > 0.0 ? q.y() / rho : 0.0;
   const double z = std::clamp(q.z(), -half_length_, half_length_);
-  const double sign = rho < radius_ ? -1.0 : 1.0;
-  const Eigen::Vector3d x_local(radius_ * cu, radius_ * su, z);
+  const double end = q.z() >= 0.0 ? 1.0 : -1.0;
+  const Eigen::Vector3d radial(cu, su, 0.0);
+  const double dr = rho - radius_;                   // > 0 outside the wall's radius
+  const double dz = std::abs(q.z()) - half_length_;  // > 0 beyond an end
 
   Projection out;
   out.params = Eigen::Vector2d(rho > 0.0 ? detail::wrapAngle(std::atan2(su, cu)) : 0.0, z);
-  out.point = pose_.translation() + R * x_local;
-  out.normal = R * Eigen::Vector3d(cu, su, 0.0);
-  if (z != q.z()) {
-    const Eigen::Vector3d diff = q - x_local;
-    const double dist = diff.stableNorm();  // > 0: p is beyond an end
-    out.signed_distance = sign * dist;
-    out.gradient = R * (sign / dist * diff);
-  } else {
-    out.signed_distance = rho - radius_;
-    out.gradient = out.normal;
+  out.normal = R * radial;
+  Eigen::Vector3d closest;
+  Eigen::Vector3d grad_local;
+  if (dr > 0.0 && dz > 0.0) {  // beyond an end, outside the radius: the rim
+    closest = Eigen::Vector3d(radius_ * cu, radius_ * su, end * half_length_);
+    const Eigen::Vector3d diff = q - closest;
+    out.signed_distance = diff.stableNorm();
+    grad_local = diff / out.signed_distance;
+  } else if (dz > 0.0) {  // beyond an end, within the radius: the cap
+    closest = Eigen::Vector3d(q.x(), q.y(), end * half_length_);
+    out.signed_distance = dz;
+    grad_local = Eigen::Vector3d(0.0, 0.0, end);
+  } else if (dr > 0.0 || dr >= dz) {  // the wall, outside or nearest from inside
+    closest = Eigen::Vector3d(radius_ * cu, radius_ * su, q.z());
+    out.signed_distance = dr;
+    grad_local = radial;
+  } else {  // inside, a cap nearer than the wall
+    closest = Eigen::Vector3d(q.x(), q.y(), end * half_length_);
+    out.signed_distance = dz;
+    grad_local = Eigen::Vector3d(0.0, 0.0, end);
   }
+  out.point = pose_.translation() + R * closest;
+  out.gradient = R * grad_local;
   return out;
+}
+
+BorderInsets Cylinder::borderInsetsAt(const Eigen::Vector3d& p) const {
+  const Eigen::Matrix3d& R = pose_.linear();
+  const double z = R.col(2).dot(p - pose_.translation());
+  BorderInsets e;
+  e.count = 2;
+  e.value[0] = half_length_ - z;
+  e.value[1] = half_length_ + z;
+  e.gradient[0] = -R.col(2);
+  e.gradient[1] = R.col(2);
+  return e;
+}
+
+double Cylinder::distanceToBorderAt(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d q = pose_.linear().transpose() * (p - pose_.translation());
+  // The nearer rim is the one on p's side of the mid-plane.
+  return std::hypot(std::hypot(q.x(), q.y()) - radius_, std::abs(q.z()) - half_length_);
 }
 
 }  // namespace surfctl

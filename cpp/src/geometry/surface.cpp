@@ -2,6 +2,7 @@
 #include "surfctl/geometry/surface.hpp"
 #include "surfctl/model/format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -139,12 +140,38 @@ bool Surface::isPole(double s1, double s2) const {
 
 bool Surface::poleAt(double, double) const { return false; }
 
-Projection Surface::project(const Eigen::Vector3d& p) const {
+void Surface::checkPoint(const Eigen::Vector3d& p) const {
   if (!p.allFinite()) {
     throw std::invalid_argument(typeName() + ": p = " + fmtVec(p) +
                                 ", expected a point with finite coordinates");
   }
+}
+
+Projection Surface::project(const Eigen::Vector3d& p) const {
+  checkPoint(p);
   return projectPoint(p);
+}
+
+BorderInsets Surface::borderInsets(const Eigen::Vector3d& p) const {
+  checkPoint(p);
+  return borderInsetsAt(p);
+}
+
+double Surface::distanceToBorder(const Eigen::Vector3d& p) const {
+  checkPoint(p);
+  return distanceToBorderAt(p);
+}
+
+BorderInsets Surface::borderInsetsAt(const Eigen::Vector3d&) const { return BorderInsets{}; }
+
+double Surface::distanceToBorderAt(const Eigen::Vector3d&) const { return std::numeric_limits<double>::infinity(); }
+
+double Surface::solidHalfThickness() const { return std::numeric_limits<double>::infinity(); }
+
+double BorderInsets::smallest() const {
+  double m = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < count; ++i) m = std::min(m, value[static_cast<std::size_t>(i)]);
+  return m;
 }
 
 double Surface::signedDistanceLowerBound(const Eigen::Vector3d&) const {

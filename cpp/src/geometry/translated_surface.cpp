@@ -20,4 +20,12 @@ Projection TranslatedSurface::projectPoint(const Eigen::Vector3d& p) const {
   return pr;
 }
 
+BorderInsets TranslatedSurface::borderInsetsAt(const Eigen::Vector3d& p) const {
+  return inner_->borderInsets(p - offset_);  // affine insets: same gradients
+}
+
+double TranslatedSurface::distanceToBorderAt(const Eigen::Vector3d& p) const {
+  return inner_->distanceToBorder(p - offset_);
+}
+
 }  // namespace surfctl

@@ -11,7 +11,6 @@ void NavigationFunction::distanceToGoal(NavigationMode mode, const Eigen::Ref<co
                                         const Eigen::Ref<const Eigen::VectorXd>& q_d,
                                         const Eigen::Ref<const Eigen::VectorXd>& qd_d, double& h, double& gamma,
                                         double& dgamma_dt) {
-  const int n = model_->dof();
   NavigationEvaluation& e = eval_;
   const bool mode_b = mode == NavigationMode::B;
   Eigen::Vector3d grad_h_p = Eigen::Vector3d::Zero();
@@ -28,20 +27,21 @@ void NavigationFunction::distanceToGoal(NavigationMode mode, const Eigen::Ref<co
   grad_gamma_ = 2.0 * (q - q_d);
   gamma = (q - q_d).squaredNorm();
   dgamma_dt = 0.0;
-  // ∇_q h = J_tipᵀ ∇_p h, computed column by column (no Jacobian matrix needed).
-  auto gradThroughTip = [&](const Eigen::Vector3d& g_p, Eigen::VectorXd& out) {
-    const Eigen::Vector3d tip = model_->toolPoint(data_);
-    for (int j = 0; j < n; ++j) {
-      out[j] = g_p.dot(model_->jointAxisWorld(data_, j).cross(tip - model_->jointOriginWorld(data_, j)));
-    }
-  };
   if (mode_b) {
     const double delta = belt_->delta();
-    gradThroughTip(grad_h_p, grad_h_);
+    gradThroughTip(grad_h_p, grad_h_);  // ∇_q h = J_tipᵀ ∇_p h
     const double eh = h - delta;
     gamma += params_.w_h * eh * eh;
     grad_gamma_ += 2.0 * params_.w_h * eh * grad_h_;
     dgamma_dt = 2.0 * params_.w_h * eh * grad_h_.dot(qd_d);
+  }
+}
+
+void NavigationFunction::gradThroughTip(const Eigen::Vector3d& g_p, Eigen::VectorXd& out) const {
+  // Column by column, no Jacobian matrix needed.
+  const Eigen::Vector3d tip = model_->toolPoint(data_);
+  for (int j = 0; j < model_->dof(); ++j) {
+    out[j] = g_p.dot(model_->jointAxisWorld(data_, j).cross(tip - model_->jointOriginWorld(data_, j)));
   }
 }
 

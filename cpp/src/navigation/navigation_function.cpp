@@ -15,6 +15,7 @@ const char* toString(NavigationFactor factor) {
     case NavigationFactor::Singularity: return "singularity (beta_s)";
     case NavigationFactor::Obstacle: return "obstacle clearance (beta_O)";
     case NavigationFactor::Belt: return "belt zone (beta_B)";
+    case NavigationFactor::Border: return "belt zone border (beta_E)";
     case NavigationFactor::Denominator: return "gamma^kappa + beta <= 0";
   }
   return "unknown";
@@ -92,7 +93,7 @@ NavigationFunction::NavigationFunction(std::shared_ptr<const RobotModel> model, 
   }
   r0_sq_ = params_.workspace_margin * params_.workspace_margin * half_diag_sq;
 
-  const int max_factors = 4 + clearance_.size();
+  const int max_factors = 4 + BorderInsets::kMax + clearance_.size();
   factor_value_.setZero(max_factors);
   factor_grad_.setZero(n, max_factors);
   factor_kind_.assign(static_cast<std::size_t>(max_factors), NavigationFactor::None);
@@ -138,6 +139,7 @@ const NavigationEvaluation& NavigationFunction::evaluate(NavigationMode mode, co
   double h = 0.0, gamma = 0.0, dgamma_dt = 0.0;
   distanceToGoal(mode, q, q_d, qd_d, h, gamma, dgamma_dt);
   beltFactor(mode, h);
+  borderFactor(mode);
   workspaceFactor(q);
   jointLimitFactor(q);
   if (params_.singularity_avoidance) {

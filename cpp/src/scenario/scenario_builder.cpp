@@ -2,6 +2,7 @@
 // fields: the same spec must give bit-identical objects on both sides, so the order of
 // the arithmetic (rpyMatrix, the ellipse's centre) follows the Python code.
 #include "surfctl/scenario/scenario_builder.hpp"
+#include "surfctl/reference/path_border.hpp"
 
 #include <Eigen/Cholesky>
 #include <climits>
@@ -447,6 +448,25 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
                                "); expected a point within 0.1 m of the surface (its closest surface point is the "
                                "target)");
   }
+  // A bounded surface's belt ends before its border (docs/geometry.md, "Open surfaces").
+  if (const std::string why = belt->borderProblem(target_proj.point); !why.empty()) {
+    fail(s, "task.target", "got " + vec(s.task.target) + ": " + why);
+  }
+  {
+    const bool given = s.task.start_joints.has_value();
+    Eigen::Vector3d tip;
+    if (given) {
+      RobotData data(model);
+      model.forwardKinematics(data, *s.task.start_joints);
+      tip = model.toolPoint(data);
+    } else {
+      tip = *s.task.start_tool_position;
+    }
+    if (const std::string why = belt->startBorderProblem(tip); !why.empty()) {
+      fail(s, given ? "task.start_joints" : "task.start_tool_position",
+           "got " + vec(given ? Eigen::VectorXd(*s.task.start_joints) : Eigen::VectorXd(tip)) + ": " + why);
+    }
+  }
 
   // The start: given, or the IK of the start tool point with the tool pointing at the
   // surface (the paper's start Euler angles use an unstated convention).
@@ -479,6 +499,7 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
   if (ps.type != "none") {
     try {
       path = buildSurfacePath(s, target->params);
+      if (const std::string why = pathBorderProblem(*belt, *path); !why.empty()) throw std::invalid_argument(why);
       PathLiftingOptions lifting;
       lifting.alpha = ps.alpha;
       lifting.sample_period = s.plant.period;

@@ -87,49 +87,6 @@ inline Chart ellipsoidChartX(double a, double b, double c) {
   return ch;
 }
 
-inline Chart cylinderChart(double r, double half_length) {
-  Chart ch;
-  ch.eval = [r](double u, double v) {
-    const double cu = std::cos(u), su = std::sin(u);
-    ChartEval e;
-    e.g = Vector3d(r * cu, r * su, v);
-    e.gu = Vector3d(-r * su, r * cu, 0.0);
-    e.gv = Vector3d(0.0, 0.0, 1.0);
-    e.guu = Vector3d(-r * cu, -r * su, 0.0);
-    e.guv = Vector3d::Zero();
-    e.gvv = Vector3d::Zero();
-    return e;
-  };
-  ch.u_lo = -kPi;
-  ch.u_hi = kPi;
-  ch.u_periodic = true;
-  ch.v_lo = -half_length;
-  ch.v_hi = half_length;
-  ch.nu = 120;
-  ch.nv = 41;
-  return ch;
-}
-
-inline Chart planeChart(double hu, double hv) {
-  Chart ch;
-  ch.eval = [](double u, double v) {
-    ChartEval e;
-    e.g = Vector3d(u, v, 0.0);
-    e.gu = Vector3d::UnitX();
-    e.gv = Vector3d::UnitY();
-    e.guu = e.guv = e.gvv = Vector3d::Zero();
-    return e;
-  };
-  ch.u_lo = -hu;
-  ch.u_hi = hu;
-  ch.u_periodic = false;
-  ch.v_lo = -hv;
-  ch.v_hi = hv;
-  ch.nu = 41;
-  ch.nv = 41;
-  return ch;
-}
-
 class BruteForce {
  public:
   explicit BruteForce(std::vector<Chart> charts) : charts_(std::move(charts)) {
@@ -383,20 +340,24 @@ inline void checkClosestPoints(const Surface& surface, const BruteForce& brute,
               local_points.size(), worst);
 }
 
-// Random parameters in the bounds, away from the poles by `pole_margin` in s2.
-inline Vector2d randomParams(const Surface& s, std::mt19937& rng, double pole_margin = 0.0) {
+// Random parameters in the bounds, away from the poles by `pole_margin` in s2 and from a
+// non-periodic bound by `border_margin` (a patch's border, where its solid's side is near).
+inline Vector2d randomParams(const Surface& s, std::mt19937& rng, double pole_margin = 0.0, double border_margin = 0.0) {
   const ParamBounds b = s.paramBounds();
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  return Vector2d(b.s1_min + (b.s1_max - b.s1_min) * unit(rng),
-                  b.s2_min + pole_margin + (b.s2_max - b.s2_min - 2 * pole_margin) * unit(rng));
+  const double m1 = b.s1_periodic ? 0.0 : border_margin;
+  const double m2 = std::max(pole_margin, b.s2_periodic ? 0.0 : border_margin);
+  return Vector2d(b.s1_min + m1 + (b.s1_max - b.s1_min - 2 * m1) * unit(rng),
+                  b.s2_min + m2 + (b.s2_max - b.s2_min - 2 * m2) * unit(rng));
 }
 
 // Tangents vs FD of point(), N ⟂ tangents, |N| = 1, N ∥ tangent cross product (outward
 // orientation agrees), and project(point + t N) recovers the point for |t| < ρ_m / 2.
-inline void checkFrames(const Surface& s, std::mt19937& rng, double offset_scale, const std::string& label) {
+inline void checkFrames(const Surface& s, std::mt19937& rng, double offset_scale, const std::string& label,
+                        double border_margin = 0.0) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   for (int i = 0; i < 400; ++i) {
-    const Vector2d st = randomParams(s, rng, 1e-3);
+    const Vector2d st = randomParams(s, rng, 1e-3, border_margin);
     const SurfaceTangents t = s.tangents(st[0], st[1]);
     const Vector3d n = s.normal(st[0], st[1]);
     ASSERT_NEAR(n.norm(), 1.0, 1e-14) << label;

@@ -59,73 +59,23 @@ TEST(Sphere, ClosestPointFramesAndGradient) {
 
 // ------------------------------------------------------------------ Plane
 
-TEST(Plane, ClosestPointFramesAndGradient) {
+TEST(Plane, Frames) {
+  // σ, the closest point and ∇σ of the slab the patch closes into: test_open_surfaces.cpp.
+  // Offsets along N stay within half the slab and away from its sides.
   std::mt19937 rng(11);
-  const Eigen::Isometry3d T = somePose();
-  const double hu = 0.4, hv = 0.25;
-  const Plane pl(T, hu, hv);
-  const BruteForce brute({planeChart(hu, hv)});
-  const auto on_surface = [&](std::mt19937& g) {
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    return Vector3d(hu * uni(g), hv * uni(g), 0.0);
-  };
-  auto pts = samplePoints(Vector3d(hu, hv, 0.3), rng, on_surface);
-  // On the patch's plane beyond the border: σ > 0 by the documented convention.
-  for (int i = 0; i < 50; ++i) pts.push_back(Vector3d(hu + 0.2 * (i + 1) / 50.0, 0.1, 0.0));
-  checkClosestPoints(
-      pl, brute, [&](const Vector3d& q) { return Vector3d(T * q); },
-      [&](const Vector3d& p) { return Vector3d(T.inverse() * p); }, pts,
-      [](const Vector3d& q) { return std::abs(q.z()) < 1e-12 ? 0 : (q.z() > 0.0 ? 1 : -1); }, "plane patch");
-  checkFrames(pl, rng, 0.5, "plane patch");
+  const Plane pl(somePose(), 0.4, 0.25);
+  checkFrames(pl, rng, 0.1, "plane patch", 0.06);
   EXPECT_TRUE(std::isinf(pl.minRadiusOfCurvature()));
-  // Border: the closest point is on the edge, σ is the distance to it with the side's sign.
-  const Projection pr = pl.project(T * Vector3d(hu + 0.3, 0.0, -0.4));
-  EXPECT_NEAR(pr.signed_distance, -0.5, 1e-12);
-  EXPECT_LE((pr.point - T * Vector3d(hu, 0, 0)).norm(), 1e-12);
-  // Below the plane, moving away from the edge makes σ more negative.
-  EXPECT_LE((pr.gradient - T.linear() * Vector3d(-0.6, 0.0, 0.8)).norm(), 1e-12);
-  EXPECT_LE((pr.normal - T.linear().col(2)).norm(), 1e-15);
-  // On the patch's own plane beyond the border (height exactly 0): σ > 0 by convention.
-  const Plane flat(Eigen::Isometry3d(Eigen::Translation3d(0.1, 0.2, 0.3)), hu, hv);
-  const Projection on_plane = flat.project(Vector3d(0.1 + hu + 0.2, 0.2, 0.3));
-  EXPECT_NEAR(on_plane.signed_distance, 0.2, 1e-15);
-  EXPECT_LE((on_plane.gradient - Vector3d::UnitX()).norm(), 1e-15);
-  std::vector<Vector3d> world;
-  for (const Vector3d& q : pts) world.push_back(T * q);
-  // σ jumps across the plane outside the rectangle: stay a step away from it there.
-  // σ has a kink on the border lines and jumps across the plane outside the rectangle:
-  // keep the FD stencil away from both.
-  checkGradients(pl, world, [&](const Vector3d& p, const Projection&) {
-    const Vector3d q = T.inverse() * p;
-    const double m = 1e-4;
-    const bool well_inside = std::abs(q.x()) < hu - m && std::abs(q.y()) < hv - m;
-    return well_inside || (std::abs(q.z()) > m && std::abs(std::abs(q.x()) - hu) > m && std::abs(std::abs(q.y()) - hv) > m);
-  }, "plane patch");
 }
 
 // ------------------------------------------------------------------ Cylinder
 
-TEST(Cylinder, ClosestPointFramesAndGradient) {
+TEST(Cylinder, FramesAndTheAxis) {
+  // The solid cylinder against the brute force: test_open_surfaces.cpp.
   std::mt19937 rng(13);
-  const Eigen::Isometry3d T = somePose();
   const double r = 0.3, L = 0.5;
-  const Cylinder cy(T, r, L);
-  const BruteForce brute({cylinderChart(r, L)});
-  const auto on_surface = [&](std::mt19937& g) {
-    std::uniform_real_distribution<double> uni(-1.0, 1.0);
-    const double a = kPi * uni(g);
-    return Vector3d(r * std::cos(a), r * std::sin(a), (g() % 8 == 0 ? (g() % 2 ? L : -L) : L * uni(g)));  // rims too
-  };
-  const auto pts = samplePoints(Vector3d(r, r, L), rng, on_surface);
-  checkClosestPoints(
-      cy, brute, [&](const Vector3d& q) { return Vector3d(T * q); },
-      [&](const Vector3d& p) { return Vector3d(T.inverse() * p); }, pts,
-      [&](const Vector3d& q) {
-        const double f = std::hypot(q.x(), q.y()) - r;
-        return std::abs(f) < 1e-12 ? 0 : (f > 0 ? 1 : -1);
-      },
-      "cylinder");
-  checkFrames(cy, rng, 0.5 * r, "cylinder");
+  const Cylinder cy(somePose(), r, L);
+  checkFrames(cy, rng, 0.5 * r, "cylinder", 0.08);
   EXPECT_EQ(cy.minRadiusOfCurvature(), r);
   // On the axis (exactly: a translated, unrotated pose keeps the zeros): azimuth 0 is
   // the documented pick.
@@ -136,18 +86,6 @@ TEST(Cylinder, ClosestPointFramesAndGradient) {
   EXPECT_NEAR(pa.params[1], 0.2, 1e-15);
   EXPECT_NEAR(pa.signed_distance, -r, 1e-15);
   EXPECT_LE((pa.normal - Vector3d::UnitX()).norm(), 1e-15);
-  // Beyond an end: onto the rim.
-  const Projection pe = cy.project(T * Vector3d(0.7, 0, L + 0.3));
-  EXPECT_NEAR(pe.signed_distance, 0.5, 1e-12);
-  EXPECT_LE((pe.point - T * Vector3d(r, 0, L)).norm(), 1e-12);
-  EXPECT_LE((pe.gradient - T.linear() * Vector3d(0.8, 0, 0.6)).norm(), 1e-12);
-  std::vector<Vector3d> world;
-  for (const Vector3d& q : pts) world.push_back(T * q);
-  checkGradients(cy, world, [&](const Vector3d& p, const Projection&) {
-    const Vector3d q = T.inverse() * p;
-    const double rho = std::hypot(q.x(), q.y());
-    return rho > 1e-3 && std::abs(std::abs(q.z()) - L) > 1e-4 && (std::abs(q.z()) <= L || std::abs(rho - r) > 1e-4);
-  }, "cylinder");
 }
 
 // ------------------------------------------------------------------ bad input

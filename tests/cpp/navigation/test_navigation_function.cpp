@@ -11,6 +11,7 @@
 #include "alloc_counter.hpp"
 #include "surfctl/geometry/body_sphere_covering.hpp"
 #include "surfctl/geometry/ellipsoid.hpp"
+#include "surfctl/geometry/plane.hpp"
 #include "surfctl/control/kinematic_controller.hpp"
 #include "surfctl/navigation/navigation_function.hpp"
 #include "surfctl/scenario/scenario_builder.hpp"
@@ -56,9 +57,27 @@ std::shared_ptr<Ellipsoid> surfaceAtLevel(const RobotModel& model, const Eigen::
   return std::make_shared<Ellipsoid>(tip + 0.5 * (lo + hi) * axis, axes, R);
 }
 
+// A plane patch facing the tool at q whose belt level at the tip is h_target and whose
+// nearest border edge lies so that the tip's border clearance is c_target (in (0, δ): the
+// border factor is strictly between 0 and 1), in a random orientation about the normal.
+std::shared_ptr<Plane> planeAtLevel(const RobotModel& model, const Eigen::VectorXd& q, double h_target,
+                                    double c_target, std::mt19937& rng) {
+  const Eigen::Isometry3d tool = test::toolPoseAt(model, q);
+  const Eigen::Vector3d tip = tool.translation(), N = -tool.linear().col(2);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), N).toRotationMatrix() *
+               Eigen::AngleAxisd(u(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double sigma = h_target - kDelta - kEpsD + kTip, half = 0.25;
+  const double x = half - (kDelta + kEpsD + c_target);  // the tip's foot, c_target inside the margin
+  T.translation() = tip - sigma * N - x * T.linear().col(0);
+  return std::make_shared<Plane>(T, half, half);
+}
+
 struct Case {
   NavigationMode mode;
   NavigationForm form;
+  bool plane_border = false;  // a plane patch with the tip near its border
 };
 
 void checkGradients(const Case& c, int wanted) {
@@ -76,7 +95,9 @@ void checkGradients(const Case& c, int wanted) {
       q_d[i] += 0.4 * n(rng);
       qd_d[i] = 0.3 * n(rng);
     }
-    std::shared_ptr<const Surface> surface = surfaceAtLevel(model, q, level(rng), rng);
+    std::shared_ptr<const Surface> surface =
+        c.plane_border ? std::shared_ptr<const Surface>(planeAtLevel(model, q, level(rng), kDelta * (0.05 + 0.9 * std::abs(std::tanh(n(rng)))), rng))
+                       : std::shared_ptr<const Surface>(surfaceAtLevel(model, q, level(rng), rng));
     NavigationParams params;
     params.form = c.form;
     NavigationFunction nav(model, obstacleScene(model, surface), BeltZone(*surface, kDelta, kEpsD, kTip), params);
@@ -108,18 +129,49 @@ void checkGradients(const Case& c, int wanted) {
     if (c.mode == NavigationMode::B) {
       EXPECT_LT(e.beta_belt, 1.0);
     }
+    if (c.plane_border) {
+      // The border factor is part of β: β / β_B / (other factors) is its value in (0, 1).
+      const BorderInsets bc = nav.belt()->borderClearances(test::toolPoseAt(model, q).translation());
+      EXPECT_GT(bc.smallest(), 0.0);
+      EXPECT_LT(bc.smallest(), kDelta);
+    }
     ++checked;
   }
   EXPECT_GE(checked, wanted) << "only " << checked << " valid configurations in " << attempts << " attempts";
-  std::printf("[ gradient ] mode %s form %s: %d configurations, worst relative error %.2e\n",
-              c.mode == NavigationMode::A ? "A" : "B", c.form == NavigationForm::Paper ? "paper" : "R-K", checked,
-              worst);
+  std::printf("[ gradient ] mode %s form %s%s: %d configurations, worst relative error %.2e\n",
+              c.mode == NavigationMode::A ? "A" : "B", c.form == NavigationForm::Paper ? "paper" : "R-K",
+              c.plane_border ? " (plane patch, tip near its border)" : "", checked, worst);
 }
 
 TEST(NavigationFunction, GradientModeARimonKoditschek) { checkGradients({NavigationMode::A, NavigationForm::RimonKoditschek}, 50); }
 TEST(NavigationFunction, GradientModeBRimonKoditschek) { checkGradients({NavigationMode::B, NavigationForm::RimonKoditschek}, 50); }
 TEST(NavigationFunction, GradientModeAPaperForm) { checkGradients({NavigationMode::A, NavigationForm::Paper}, 50); }
 TEST(NavigationFunction, GradientModeBPaperForm) { checkGradients({NavigationMode::B, NavigationForm::Paper}, 50); }
+TEST(NavigationFunction, GradientModeBNearAPlaneBorder) {
+  checkGradients({NavigationMode::B, NavigationForm::RimonKoditschek, true}, 30);
+}
+
+TEST(NavigationFunction, BorderFactorBoundsModeBAndReportsTheEdge) {
+  // The tip's foot on the lateral margin (c = 0): mode B is invalid, the border named.
+  RobotModel model = placedPa10();
+  std::mt19937 rng(5);
+  const Eigen::VectorXd q = test::randomConfiguration(model, rng, 0.1);
+  for (double c : {-0.01, 0.0}) {
+    std::shared_ptr<const Surface> surface = planeAtLevel(model, q, kDelta, c, rng);
+    NavigationFunction nav(model, Scene{surface, {}, {}, {}, kTip}, BeltZone(*surface, kDelta, kEpsD, kTip), NavigationParams{});
+    const NavigationEvaluation e = nav.evaluate(NavigationMode::B, q, q, Eigen::VectorXd::Zero(7));
+    EXPECT_FALSE(e.valid) << "c = " << c;
+    EXPECT_EQ(e.violated, NavigationFactor::Border) << "c = " << c;
+    EXPECT_EQ(e.violated_index, 0);  // the +x edge the tip was placed at
+    EXPECT_EQ(std::string(toString(e.violated)), "belt zone border (beta_E)");
+  }
+  // A tip δ inside the margin: the factor is 1 and φ = 0 at the destination.
+  std::shared_ptr<const Surface> surface = planeAtLevel(model, q, kDelta, kDelta, rng);
+  NavigationFunction nav(model, Scene{surface, {}, {}, {}, kTip}, BeltZone(*surface, kDelta, kEpsD, kTip), NavigationParams{});
+  const NavigationEvaluation e = nav.evaluate(NavigationMode::B, q, q, Eigen::VectorXd::Zero(7));
+  EXPECT_TRUE(e.valid);
+  EXPECT_NEAR(e.V, 0.0, 1e-12);
+}
 
 TEST(NavigationFunction, ZeroAtTheDestinationAndSafeAtBoundaries) {
   RobotModel model = placedPa10();

@@ -229,6 +229,49 @@ TEST(OdePlant, FrictionHoldsBelowMuTimesNormalForceAndSlidesAbove) {
   }
 }
 
+TEST(OdePlant, PlanePatchContactExistsOnlyOverThePatch) {
+  // The rail pushes a wall-like patch (rotated, translated; a slab behind it) with 2 N:
+  // over the patch, also 1 cm inside its edge, it settles at depth F/K_e with
+  // F_n = K_e·depth along N; beyond the border, where an infinite plane would have
+  // reported the whole travel as penetration, there is no contact at all.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+               Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.7, -0.2, 0.5);
+  const double u = 0.2, v = 0.15;
+  const Plane patch(T, u, v);
+  const Eigen::Vector3d N = T.linear().col(2);
+  const double F = 2.0, r = 0.005, gap = 0.01, K = 500.0;
+  for (double x : {0.0, u - 0.01, u + 0.02, u + 0.1}) {
+    const Eigen::Vector3d p = T * Eigen::Vector3d(x, 0.05, 0.0);
+    RobotModel rail = railAt(p, N, r, gap);
+    OdePlantOptions opt;
+    opt.stiffness = K;
+    opt.damping = 2.0 * std::sqrt(K * 1.0);
+    opt.tip_radius = r;
+    OdePlant plant(rail, patch, opt);
+    Eigen::VectorXd tau(1);
+    bool ever = false;
+    for (int k = 0; k < 400; ++k) {
+      tau = gravity(rail, plant.q());
+      tau[0] += F;
+      plant.step(tau);
+      ever = ever || plant.forceSensor().in_contact;
+    }
+    const ForceSensorReading& s = plant.forceSensor();
+    if (x <= u) {
+      ASSERT_TRUE(s.in_contact) << "x = " << x;
+      EXPECT_NEAR(s.penetration, F / K, 0.01 * F / K) << "x = " << x;
+      EXPECT_NEAR(s.normal_force, K * s.penetration, 0.01 * K * s.penetration) << "x = " << x;
+      EXPECT_LT((s.normal - N).norm(), 1e-6) << "x = " << x;
+    } else {
+      EXPECT_FALSE(ever) << "x = " << x << ": contact beyond the border";
+      EXPECT_EQ(s.normal_force, 0.0);
+      EXPECT_GT(plant.q()[0], gap + 0.05) << "the rail passed the border freely";
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------- events
 
 int linkOf(const RobotModel& m, const char* name) { return m.linkIndex(name); }

@@ -21,12 +21,24 @@
 //
 // β_B(h) = (δ² − (h − δ)²)/δ²: 0 on g1 and g2, 1 on g', negative outside the belt.
 //
+// Bounded surfaces (Plane, Cylinder; docs/geometry.md, "Open surfaces"): the belt exists only where the
+// foot of the tip centre lies inside the border by the lateral margin m = δ + ε_d, i.e.
+// every border clearance c_i = e_i − m (e_i the surface's border insets) is ≥ 0; elsewhere
+// a point that would be in a belt is Outside. Within that margin the closest point of the
+// closed solid is on the surface itself at every belt depth (≤ δ + ε_d − r_tip < m), so h
+// is as smooth there as on a closed surface. The navigation function bounds mode B by the
+// c_i (its border factor, docs/navigation.md §1), and set-up refuses a target, path or
+// start within borderMargin() = m + δ of the border (the border factor is 1 there).
+//
 // Validity (checked at construction): 2δ < ρ_m (the paper's condition) and
 // ε_d + δ < ρ_m, so the innermost offset g1 is still a regular surface and every point
-// of the belt has a unique closest point on g (the (s1, s2) of the paper's bijection).
+// of the belt has a unique closest point on g (the (s1, s2) of the paper's bijection);
+// and δ + ε_d − r_tip < the surface's solidHalfThickness(), so the deepest tip centre of
+// the belt is nearer the surface than the solid's far side.
 // The zone keeps its own clone of the surface. Queries are allocation-free.
 
 #include <memory>
+#include <string>
 
 #include "surfctl/geometry/surface.hpp"
 
@@ -40,6 +52,8 @@ struct BeltState {
   double gap = 0.0;          ///< d = σ(p) − r_tip
   double penetration = 0.0;  ///< ε⊥ = −gap
   Projection projection;     ///< closest point of the tip centre on g
+  /// min_i c_i, how far inside the belt's lateral margin the foot lies (+inf without a border).
+  double border_clearance = 0.0;
   BeltRegion region = BeltRegion::Outside;
 };
 
@@ -66,9 +80,22 @@ class BeltZone {
   double h(const Eigen::Vector3d& p) const;
   Eigen::Vector3d hGradient(const Eigen::Vector3d& p) const;
   BeltState state(const Eigen::Vector3d& p) const;
-  BeltRegion region(const Eigen::Vector3d& p) const { return regionOf(h(p)); }
-  /// The classification of a level value (boundary conventions above).
+  BeltRegion region(const Eigen::Vector3d& p) const { return state(p).region; }
+  /// The classification of a level value (boundary conventions above), ignoring the border.
   BeltRegion regionOf(double h) const;
+
+  /// The lateral margin m = δ + ε_d and the set-up margin m + δ (header comment).
+  double lateralMargin() const { return delta_ + eps_d_; }
+  double borderMargin() const { return lateralMargin() + delta_; }
+  /// The border clearances c_i = e_i − m with their (constant) gradients; count = 0 for
+  /// a closed surface. Throws std::invalid_argument naming "p" if p is not finite.
+  BorderInsets borderClearances(const Eigen::Vector3d& p) const;
+  /// Set-up checks (the C++ builder and the Python set-up share these messages): "" when
+  /// the foot of the surface point p lies at least borderMargin() inside the border,
+  /// else why not. The start's check is on the distance of the tip centre to the
+  /// border curve instead, since a start is away from the surface.
+  std::string borderProblem(const Eigen::Vector3d& p) const;
+  std::string startBorderProblem(const Eigen::Vector3d& tip) const;
 
   /// Offset surfaces (loci of the tip's deepest point), see the header comment.
   Eigen::Vector3d gPrime(double s1, double s2) const;

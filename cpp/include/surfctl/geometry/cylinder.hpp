@@ -1,19 +1,23 @@
 #pragma once
-// Cylinder: a finite cylindrical wall (no end caps), axis = the pose's z axis:
+// Cylinder: a finite cylindrical wall, axis = the pose's z axis:
 //
 //   g(s1, s2) = o + R·(r cos s1, r sin s1, s2),   s1 ∈ [−π, π) periodic, s2 ∈ [−L, L]
 //
 // with r = radius, L = half_length. Outward normal radial, R·(cos s1, sin s1, 0). No
 // poles. ρ_m = r (the other principal radius is infinite).
 //
-// Closest point: the wall point at the azimuth of p and at the height of p clamped to
-// [−L, L]; a point beyond an end projects onto that end's rim. σ carries the sign of
-// the infinite cylinder (negative iff the distance of p from the axis is < r), so a
-// point beyond an end is negative when it is within the radius and positive otherwise;
-// σ jumps across that extended wall. ∇σ is the radial normal where the height is
-// within [−L, L] and sign·(p − x)/|σ| beyond the ends (Projection::gradient).
-// Points on the axis are equidistant from a whole circle: project() takes azimuth
-// s1 = 0, i.e. the point o + R·(r, 0, clamp(z)).
+// The wall is the side of a solid capped cylinder, ρ ≤ r and |z| ≤ L in the pose frame
+// (docs/geometry.md, "Open surfaces"), so σ is the exact signed distance to that solid: continuous
+// everywhere, C¹ outside it, equal to ρ − r wherever |z| ≤ L and the wall is nearer than
+// a cap. Beyond an end, σ is the distance to the rim (ρ > r) or to the cap (ρ ≤ r), both
+// positive; an open wall's sign (negative within the radius) made σ jump there
+// (0.16 m to −0.08 m in one step of a wall scenario).
+//
+// Projection: `params` = (azimuth of p, height clamped to [−L, L]), `normal` the radial
+// N there, `point` the closest point of the solid (= g(params) when the wall is
+// closest), `gradient` = ∇σ. Points on the axis are equidistant from a whole circle:
+// project() takes azimuth s1 = 0. Inside, the wall wins ties with a cap.
+// Border insets: L − z, L + z.
 
 #include "surfctl/geometry/surface.hpp"
 
@@ -30,6 +34,7 @@ class Cylinder final : public Surface {
   double halfLength() const { return half_length_; }
 
   double minRadiusOfCurvature() const override { return radius_; }
+  double solidHalfThickness() const override { return radius_; }
   ParamBounds paramBounds() const override;
   std::unique_ptr<Surface> clone() const override;
   std::string typeName() const override { return "Cylinder"; }
@@ -39,6 +44,8 @@ class Cylinder final : public Surface {
   SurfaceTangents tangentsAt(double s1, double s2) const override;
   Eigen::Vector3d normalAt(double s1, double s2) const override;
   Projection projectPoint(const Eigen::Vector3d& p) const override;
+  BorderInsets borderInsetsAt(const Eigen::Vector3d& p) const override;
+  double distanceToBorderAt(const Eigen::Vector3d& p) const override;
 
  private:
   Eigen::Isometry3d pose_;

@@ -10,10 +10,14 @@
 //    ∂g/∂s1 × ∂g/∂s2, so it is well defined at the poles where that product vanishes.
 //  * The signed distance σ(p) is the Euclidean distance from p to the closest point of
 //    the surface, positive outside and negative inside. Where the closest point is an
-//    interior point of the surface, ∇σ(p) = N at that point. For bounded patches
-//    (Plane, Cylinder) the closest point of a point beyond the border lies on the
-//    border; there ∇σ = ±(p − x)/‖p − x‖ instead (Projection::gradient carries the
-//    right value in every case).
+//    interior point of the surface, ∇σ(p) = N at that point.
+//  * Open surfaces (Plane, Cylinder) are closed into a solid so that σ is continuous
+//    everywhere and has no back side: a plane patch is the top face of a slab, a
+//    cylinder wall the side of a solid capped cylinder (docs/geometry.md, "Open surfaces"). σ is then
+//    the signed distance to that solid: beyond the patch's border it is the positive
+//    distance to the solid (to the border itself above the patch's plane), and
+//    Projection::gradient is ∇σ in every case. borderInsets() describes the border
+//    (how far inside it the foot of p lies), so the belt zone can end before it.
 //  * Where the closest point is not unique (the centre of a sphere, the medial axis of
 //    an ellipsoid, the axis of a cylinder) project() returns one of the valid closest
 //    points, always the same one for the same p; each surface documents which.
@@ -30,6 +34,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 #include <string>
 
@@ -51,6 +56,20 @@ struct Projection {
   /// surface (always, for closed surfaces); for a patch point on the border it is
   /// sign(σ)·(p − point)/|σ|, the true gradient of σ there.
   Eigen::Vector3d gradient = Eigen::Vector3d::UnitZ();
+};
+
+/// The border of a bounded surface as up to four insets e_i(p): how far the foot of p
+/// lies inside border edge i (< 0 beyond it), each affine in p, so ∇e_i is a constant
+/// unit vector. Plane: u ∓ x, v ∓ y in the patch frame; Cylinder: L ∓ z along the
+/// axis; closed surfaces: none (count = 0).
+struct BorderInsets {
+  static constexpr int kMax = 4;
+  int count = 0;
+  std::array<double, kMax> value{};
+  std::array<Eigen::Vector3d, kMax> gradient{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                            Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  /// min_i e_i, +inf when there is no border.
+  double smallest() const;
 };
 
 /// Domain of the parameters. A periodic parameter repeats with period max − min and
@@ -86,6 +105,16 @@ class Surface {
   /// callers are hot loops that check p themselves).
   virtual double signedDistanceLowerBound(const Eigen::Vector3d& p) const;
 
+  /// The border insets at p (see BorderInsets); throws like project() for a non-finite p.
+  BorderInsets borderInsets(const Eigen::Vector3d& p) const;
+  /// Euclidean distance from p to the border curve (the rim of a patch), +inf for a
+  /// closed surface; throws like project() for a non-finite p.
+  double distanceToBorder(const Eigen::Vector3d& p) const;
+  /// How deep below the surface the solid keeps the surface itself the closest part of
+  /// its boundary, away from the border: half the slab of a Plane, the radius of a
+  /// Cylinder, +inf for a closed surface (whose depth limit is ρ_m).
+  virtual double solidHalfThickness() const;
+
   virtual double minRadiusOfCurvature() const = 0;
   virtual ParamBounds paramBounds() const = 0;
   virtual std::unique_ptr<Surface> clone() const = 0;
@@ -103,9 +132,12 @@ class Surface {
   virtual Eigen::Vector3d normalAt(double s1, double s2) const = 0;
   virtual bool poleAt(double s1, double s2) const;
   virtual Projection projectPoint(const Eigen::Vector3d& p) const = 0;
+  virtual BorderInsets borderInsetsAt(const Eigen::Vector3d& p) const;  // default: no border
+  virtual double distanceToBorderAt(const Eigen::Vector3d& p) const;    // default: +inf
 
  private:
   void checkParams(double s1, double s2) const;
+  void checkPoint(const Eigen::Vector3d& p) const;
 };
 
 namespace detail {

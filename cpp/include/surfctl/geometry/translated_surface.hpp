@@ -22,6 +22,7 @@ class TranslatedSurface final : public Surface {
   double signedDistanceLowerBound(const Eigen::Vector3d& p) const override {
     return inner_->signedDistanceLowerBound(p - offset_);
   }
+  double solidHalfThickness() const override { return inner_->solidHalfThickness(); }
   ParamBounds paramBounds() const override { return inner_->paramBounds(); }
   std::unique_ptr<Surface> clone() const override;
   std::string typeName() const override { return "Translated" + inner_->typeName(); }
@@ -32,6 +33,8 @@ class TranslatedSurface final : public Surface {
   Eigen::Vector3d normalAt(double s1, double s2) const override { return inner_->normal(s1, s2); }
   bool poleAt(double s1, double s2) const override { return inner_->isPole(s1, s2); }
   Projection projectPoint(const Eigen::Vector3d& p) const override;
+  BorderInsets borderInsetsAt(const Eigen::Vector3d& p) const override;
+  double distanceToBorderAt(const Eigen::Vector3d& p) const override;
 
  private:
   std::unique_ptr<Surface> inner_;

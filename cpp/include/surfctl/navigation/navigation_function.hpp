@@ -41,7 +41,7 @@ enum class NavigationMode { A, B };
 enum class NavigationForm { RimonKoditschek, Paper };
 
 /// Which factor of β (for logs and for the reason of an invalid evaluation).
-enum class NavigationFactor { None, Workspace, JointLimits, Singularity, Obstacle, Belt, Denominator };
+enum class NavigationFactor { None, Workspace, JointLimits, Singularity, Obstacle, Belt, Border, Denominator };
 const char* toString(NavigationFactor factor);
 
 struct NavigationParams {
@@ -121,6 +121,9 @@ class NavigationFunction {
                       const Eigen::Ref<const Eigen::VectorXd>& q_d, const Eigen::Ref<const Eigen::VectorXd>& qd_d,
                       double& h, double& gamma, double& dgamma_dt);       // distance_to_goal.cpp: γ_A, γ_B
   void beltFactor(NavigationMode mode, double h);                      // belt_factor.cpp: β_B
+  void borderFactor(NavigationMode mode);                              // border_factor.cpp: β_E
+  /// ∇_q of a function of the tip centre from its gradient g_p there: J_vᵀ g_p.
+  void gradThroughTip(const Eigen::Vector3d& g_p, Eigen::VectorXd& out) const;
   void workspaceFactor(const Eigen::Ref<const Eigen::VectorXd>& q);    // workspace_factor.cpp: β_A
   void jointLimitFactor(const Eigen::Ref<const Eigen::VectorXd>& q);   // joint_limit_factor.cpp: β_b
   void singularityFactor();                                           // singularity_factor.cpp: β_s

@@ -1,0 +1,71 @@
+"""The acceptance matrix's scenarios (tests/python/test_surface_matrix.py, bench/surface_matrix.py):
+every surface type in two poses × {stabilize only, ellipse path, raster path}, built from
+paper.toml with overrides — the PA10, the ODE plant, the dynamic controller, F_d and K_e of
+the paper — so that only the surface, the target and the path differ from the paper's run.
+
+Poses are the ones a user would pick in front of the PA10 (base at (0, -0.8, -0.5)): the
+paper's ellipsoid and a smaller turned one; two spheres; a wall facing the robot and a
+tilted, turned wall (plane patches: the paper's start lies beyond the wall's edge, so the
+approach carries the tool over it — the PLANE-WALL case of issue 14); an upright column
+and a horizontal pipe (cylinder walls). Paths are in the surface's own (s1, s2): radians
+of longitude/latitude on the closed surfaces, metres on a patch, (rad, m) on a cylinder.
+"""
+import copy
+import math
+
+# Short phases: the matrix must cost minutes of CI, not the paper run's 20 s each.
+_TIMES = {"approach_timeout": 20.0, "stabilize_duration": 2.5, "track_settle": 0.5}
+
+SURFACES = {
+    "ellipsoid-paper": ({"type": "ellipsoid", "center": [0.0, 0.0, 0.0], "semi_axes": [0.75, 0.25, 0.35]},
+                        [0.49, -0.16, 0.13], (0.25, 0.15), (0.3, 0.16)),
+    "ellipsoid-turned": ({"type": "ellipsoid", "center": [0.1, 0.05, 0.05], "semi_axes": [0.45, 0.22, 0.3],
+                          "rotation_rpy": [0.0, 0.2, 0.35]},
+                         [0.2, -0.2, 0.1], (0.25, 0.15), (0.3, 0.16)),
+    "sphere-centre": ({"type": "sphere", "center": [0.0, 0.0, 0.0], "radius": 0.3},
+                      [0.1, -0.28, 0.05], (0.25, 0.15), (0.3, 0.16)),
+    "sphere-offset": ({"type": "sphere", "center": [0.25, -0.05, 0.15], "radius": 0.25},
+                      [0.2, -0.28, 0.1], (0.25, 0.15), (0.3, 0.16)),
+    "plane-wall": ({"type": "plane", "position": [0.0, -0.25, 0.0], "rpy": [math.pi / 2, 0.0, 0.0],
+                    "half_extents": [0.35, 0.3]},
+                   [0.1, -0.25, 0.05], (0.08, 0.06), (0.12, 0.08)),
+    "plane-tilted": ({"type": "plane", "position": [0.15, -0.22, 0.05], "rpy": [math.pi / 2 + 0.3, 0.0, 0.4],
+                      "half_extents": [0.3, 0.25]},
+                     [0.15, -0.22, 0.05], (0.08, 0.06), (0.12, 0.08)),
+    "cylinder-column": ({"type": "cylinder", "position": [0.0, 0.05, 0.0], "rpy": [0.0, 0.0, 0.0], "radius": 0.25,
+                         "half_length": 0.35},
+                        [0.05, -0.2, 0.05], (0.3, 0.06), (0.4, 0.1)),
+    "cylinder-pipe": ({"type": "cylinder", "position": [0.1, 0.0, 0.0], "rpy": [0.0, math.pi / 2, 0.0],
+                       "radius": 0.2, "half_length": 0.4},
+                      [0.15, -0.2, 0.02], (0.3, 0.06), (0.4, 0.1)),
+}
+
+TASKS = ("stabilize", "ellipse", "raster")
+
+CASES = [(surface, task) for surface in SURFACES for task in TASKS]
+
+
+def case_id(case) -> str:
+    return f"{case[0]}-{case[1]}"
+
+
+def scenario_dict(paper_dict, surface_name: str, task: str) -> dict:
+    """paper.toml's tables with the case's surface, target and path."""
+    d = copy.deepcopy(paper_dict)
+    shape, target, ellipse_radii, raster_size = SURFACES[surface_name]
+    d["name"] = f"matrix-{surface_name}-{task}"
+    d["surface"] = {**shape, "stiffness": d["surface"]["stiffness"], "damping": d["surface"]["damping"],
+                    "friction": d["surface"]["friction"]}
+    d.pop("regions", None)  # the paper's regions are holes in the paper's ellipsoid only
+    if not surface_name.startswith("ellipsoid-paper"):
+        d.pop("obstacles", None)  # placed around the paper's ellipsoid
+    d["task"].update(target=list(target), **_TIMES)
+    if task == "stabilize":
+        d["task"]["path"] = {"type": "none"}
+    elif task == "ellipse":
+        d["task"]["path"] = {"type": "ellipse", "start_at_target": True, "start_angle": 0.0,
+                             "radii_s1s2": list(ellipse_radii), "alpha": 0.5}
+    else:
+        d["task"]["path"] = {"type": "raster", "start_at_target": True, "width_s1": raster_size[0],
+                             "height_s2": raster_size[1], "passes": 3, "alpha": 0.5}
+    return d
