@@ -9,6 +9,12 @@ tilted, turned wall (plane patches: the paper's start lies beyond the wall's edg
 approach carries the tool over it — the PLANE-WALL case of issue 14); an upright column
 and a horizontal pipe (cylinder walls). Paths are in the surface's own (s1, s2): radians
 of longitude/latitude on the closed surfaces, metres on a patch, (rad, m) on a cylinder.
+Two first choices were refused at set-up by the path lifting: a raster from the paper's
+target (it runs towards +s1, +s2, where the arm nears a singularity: task-Jacobian singular
+value 0.004 at u = 0.19 for 0.3 × 0.16 rad, 0.0005 at u = 0.29 for 0.2 × 0.1 rad), so the
+paper ellipsoid's raster starts at a target nearer the robot; and the centred sphere's
+0.25 × 0.15 rad ellipse (joint 4 within 0.0997 rad of its limit, margin 0.1 required),
+made 0.2 × 0.12 rad.
 """
 import copy
 import math
@@ -18,12 +24,12 @@ _TIMES = {"approach_timeout": 20.0, "stabilize_duration": 2.5, "track_settle": 0
 
 SURFACES = {
     "ellipsoid-paper": ({"type": "ellipsoid", "center": [0.0, 0.0, 0.0], "semi_axes": [0.75, 0.25, 0.35]},
-                        [0.49, -0.16, 0.13], (0.25, 0.15), (0.3, 0.16)),
+                        [0.49, -0.16, 0.13], (0.25, 0.15), (0.2, 0.1), [0.3, -0.22, 0.0]),
     "ellipsoid-turned": ({"type": "ellipsoid", "center": [0.1, 0.05, 0.05], "semi_axes": [0.45, 0.22, 0.3],
                           "rotation_rpy": [0.0, 0.2, 0.35]},
                          [0.2, -0.2, 0.1], (0.25, 0.15), (0.3, 0.16)),
     "sphere-centre": ({"type": "sphere", "center": [0.0, 0.0, 0.0], "radius": 0.3},
-                      [0.1, -0.28, 0.05], (0.25, 0.15), (0.3, 0.16)),
+                      [0.1, -0.28, 0.05], (0.2, 0.12), (0.3, 0.16)),
     "sphere-offset": ({"type": "sphere", "center": [0.25, -0.05, 0.15], "radius": 0.25},
                       [0.2, -0.28, 0.1], (0.25, 0.15), (0.3, 0.16)),
     "plane-wall": ({"type": "plane", "position": [0.0, -0.25, 0.0], "rpy": [math.pi / 2, 0.0, 0.0],
@@ -52,7 +58,9 @@ def case_id(case) -> str:
 def scenario_dict(paper_dict, surface_name: str, task: str) -> dict:
     """paper.toml's tables with the case's surface, target and path."""
     d = copy.deepcopy(paper_dict)
-    shape, target, ellipse_radii, raster_size = SURFACES[surface_name]
+    shape, target, ellipse_radii, raster_size, *raster_target = SURFACES[surface_name]
+    if task == "raster" and raster_target:
+        target = raster_target[0]
     d["name"] = f"matrix-{surface_name}-{task}"
     d["surface"] = {**shape, "stiffness": d["surface"]["stiffness"], "damping": d["surface"]["damping"],
                     "friction": d["surface"]["friction"]}

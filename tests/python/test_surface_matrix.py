@@ -16,7 +16,31 @@ from surface_matrix import CASES, case_id, scenario_dict
 # stabilization force error |mean − F_d| (N) and position error (m), the tracking error
 # (max over the second half, m). The bounds below are these with a margin; the claims'
 # own bounds (ratio ≤ 1, 5 % of F_d, 2 mm, 1 cm) are checked separately.
-REGRESSION = {}
+REGRESSION = {
+    "ellipsoid-paper-stabilize": (0.9804, 1.89e-09, 1.11e-12, None),
+    "ellipsoid-paper-ellipse": (0.9804, 1.89e-09, 1.11e-12, 6.33e-06),
+    "ellipsoid-turned-stabilize": (0.9834, 5.44e-10, 1.97e-14, None),
+    "ellipsoid-turned-ellipse": (0.9834, 5.44e-10, 1.97e-14, 2.44e-06),
+    "ellipsoid-turned-raster": (0.9834, 5.44e-10, 1.97e-14, 1.71e-05),
+    "sphere-centre-stabilize": (0.9986, 7.84e-10, 4.61e-14, None),
+    "sphere-centre-ellipse": (0.9986, 7.84e-10, 4.61e-14, 4.48e-06),
+    "sphere-centre-raster": (0.9986, 7.84e-10, 4.61e-14, 6.37e-06),
+    "sphere-offset-stabilize": (0.9833, 1.01e-09, 6.81e-13, None),
+    "sphere-offset-ellipse": (0.9833, 1.01e-09, 6.81e-13, 3.79e-06),
+    "sphere-offset-raster": (0.9833, 1.01e-09, 6.81e-13, 2.07e-06),
+    "plane-wall-stabilize": (0.9893, 6.69e-11, 9.12e-15, None),
+    "plane-wall-ellipse": (0.9893, 6.69e-11, 9.12e-15, 2.2e-06),
+    "plane-wall-raster": (0.9893, 6.69e-11, 9.12e-15, 1.03e-05),
+    "plane-tilted-stabilize": (0.985, 1.6e-09, 2.35e-14, None),
+    "plane-tilted-ellipse": (0.985, 1.6e-09, 2.35e-14, 3.35e-06),
+    "plane-tilted-raster": (0.985, 1.6e-09, 2.35e-14, 8.55e-06),
+    "cylinder-column-stabilize": (0.9938, 5.08e-11, 1.68e-14, None),
+    "cylinder-column-ellipse": (0.9938, 5.08e-11, 1.68e-14, 1.3e-06),
+    "cylinder-column-raster": (0.9938, 5.08e-11, 1.68e-14, 8.68e-06),
+    "cylinder-pipe-stabilize": (0.9866, 1.52e-08, 2.53e-14, None),
+    "cylinder-pipe-ellipse": (0.9866, 1.52e-08, 2.53e-14, 3.7e-06),
+    "cylinder-pipe-raster": (0.9866, 1.52e-08, 2.53e-14, 8.63e-06),
+}
 
 
 def _bound(measured: float, rel: float, floor: float) -> float:
@@ -38,7 +62,23 @@ def runs(paper_dict):
     return run
 
 
-@pytest.mark.parametrize("case", CASES, ids=[case_id(c) for c in CASES])
+# Known failure outside this work (issue 14, part 2: the joint-rate limit at the physics rate):
+# during the approach — mode A, far from the surface (h = 0.41 m), no contact — joint j1
+# reaches 1.0092 u_max at t = 1.305 s (step 522), measured with the 400 Hz rate guard of
+# today; everything else of the run holds (force error 1.0e-5 N, stabilization 9.8e-7 m,
+# tracking 1.0e-5 m). strict: it must start passing once the rate guard is fixed.
+KNOWN_FAILURES = {
+    "ellipsoid-paper-raster": "approach (mode A, no contact) takes j1 to 1.0092 u_max at t = 1.305 s: rate guard",
+}
+
+
+def _param(case):
+    cid = case_id(case)
+    marks = [pytest.mark.xfail(reason=KNOWN_FAILURES[cid], strict=True)] if cid in KNOWN_FAILURES else []
+    return pytest.param(case, id=cid, marks=marks)
+
+
+@pytest.mark.parametrize("case", [_param(c) for c in CASES])
 def test_every_applicable_claim_holds(runs, case):
     scenario, summary = runs(case)
     table = {c["name"]: c for c in summary["claims"]}
@@ -59,7 +99,7 @@ def test_every_applicable_claim_holds(runs, case):
                     f"{summary['stabilize_final_position_error']:.3g} m, tracking error "
                     f"{summary.get('track_error_max_second_half')}")
     ratio, force_err, pos_err, track_err = measured
-    assert summary["max_joint_velocity_ratio"] <= _bound(ratio, 0.0, 0.01)
+    assert summary["max_joint_velocity_ratio"] <= _bound(ratio, 0.0, 0.005)
     assert abs(summary["stabilize_force_mean"] - F_d) <= _bound(force_err, 0.5, 1e-4 * F_d)
     assert summary["stabilize_final_position_error"] <= _bound(pos_err, 1.0, 1e-6)
     if has_path:

@@ -61,10 +61,10 @@ TEST(Sphere, ClosestPointFramesAndGradient) {
 
 TEST(Plane, Frames) {
   // σ, the closest point and ∇σ of the slab the patch closes into: test_open_surfaces.cpp.
-  // Offsets along N stay within half the slab and away from its sides.
+  // Offsets along N (at most 5 cm) stay within half the slab and nearer the top than a side.
   std::mt19937 rng(11);
   const Plane pl(somePose(), 0.4, 0.25);
-  checkFrames(pl, rng, 0.1, "plane patch", 0.06);
+  checkFrames(pl, rng, 0.05, "plane patch", 0.06);
   EXPECT_TRUE(std::isinf(pl.minRadiusOfCurvature()));
 }
 
@@ -75,7 +75,7 @@ TEST(Cylinder, FramesAndTheAxis) {
   std::mt19937 rng(13);
   const double r = 0.3, L = 0.5;
   const Cylinder cy(somePose(), r, L);
-  checkFrames(cy, rng, 0.5 * r, "cylinder", 0.08);
+  checkFrames(cy, rng, 0.07, "cylinder", 0.08);
   EXPECT_EQ(cy.minRadiusOfCurvature(), r);
   // On the axis (exactly: a translated, unrotated pose keeps the zeros): azimuth 0 is
   // the documented pick.

@@ -26,6 +26,15 @@ using namespace surfctl::test;
 
 // ---------------------------------------------------------------------------- press tests
 
+// The contact of the 1 kg rail: stiffness K, critically damped (c_e = 2√(K m)), tip radius r.
+OdePlantOptions criticalRailContact(double K, double r) {
+  OdePlantOptions opt;
+  opt.stiffness = K;
+  opt.damping = 2.0 * std::sqrt(K * 1.0);
+  opt.tip_radius = r;
+  return opt;
+}
+
 TEST(OdePlant, IsolatedRailPressSettlesAtForceOverStiffness) {
   // A 1 kg carriage on a slider along −N, pushed by a constant 2 N (plus its gravity
   // compensation), against the paper's ellipsoid: the isolated spring. Critically
@@ -37,11 +46,7 @@ TEST(OdePlant, IsolatedRailPressSettlesAtForceOverStiffness) {
     for (const SurfacePoint& sp : kPressPoints) {
       const Eigen::Vector3d p = surface.point(sp.s1, sp.s2), N = surface.normal(sp.s1, sp.s2);
       RobotModel rail = railAt(p, N, r, gap);
-      OdePlantOptions opt;
-      opt.stiffness = K;
-      opt.damping = 2.0 * std::sqrt(K * 1.0);
-      opt.tip_radius = r;
-      OdePlant plant(rail, surface, opt);
+      OdePlant plant(rail, surface, criticalRailContact(K, r));
       Eigen::VectorXd tau(1);
       for (int k = 0; k < 1200; ++k) {
         tau = gravity(rail, plant.q());
@@ -245,11 +250,7 @@ TEST(OdePlant, PlanePatchContactExistsOnlyOverThePatch) {
   for (double x : {0.0, u - 0.01, u + 0.02, u + 0.1}) {
     const Eigen::Vector3d p = T * Eigen::Vector3d(x, 0.05, 0.0);
     RobotModel rail = railAt(p, N, r, gap);
-    OdePlantOptions opt;
-    opt.stiffness = K;
-    opt.damping = 2.0 * std::sqrt(K * 1.0);
-    opt.tip_radius = r;
-    OdePlant plant(rail, patch, opt);
+    OdePlant plant(rail, patch, criticalRailContact(K, r));
     Eigen::VectorXd tau(1);
     bool ever = false;
     for (int k = 0; k < 400; ++k) {
