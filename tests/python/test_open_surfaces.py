@@ -73,7 +73,10 @@ def test_border_margin_errors_name_the_field(paper_dict):
             "expected at least the border margin 2*delta + eps_d = 0.08 m") in str(err)
     err = _setup_error(_wall(paper_dict, lambda d: d["task"].update(
         path={"type": "ellipse", "start_at_target": True, "radii_s1s2": [0.3, 0.06]})))
-    assert err.field == "task.path" and "m of the Plane's border at u = " in str(err)
+    assert err.field == "task.path" and "leaves the Plane at u = " in str(err)
+    err = _setup_error(_wall(paper_dict, lambda d: d["task"].update(
+        path={"type": "ellipse", "start_at_target": True, "radii_s1s2": [0.2, 0.06]})))  # to x = -0.3
+    assert err.field == "task.path" and "comes within 0.05 m of the Plane's border at u = 0." in str(err)
     err = _setup_error(_wall(paper_dict, lambda d: d["task"].update(start_tool_position=[0.36, -0.3, 0.0])))
     assert err.field == "task.start_tool_position"
     assert "the tip centre is 0.051 m from the Plane's border" in str(err)

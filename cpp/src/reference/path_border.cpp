@@ -16,6 +16,15 @@ std::string pathBorderProblem(const BeltZone& belt, const SurfacePath& path, int
   for (int k = 0; k < samples; ++k) {
     const double u = static_cast<double>(k) / (samples - 1);
     const Eigen::Vector2d s = path.params(u);
+    // A path off the parameter box has left the surface: say so, not "s1 out of range".
+    const ParamBounds b = surface.paramBounds();
+    const bool off1 = !b.s1_periodic && (s.x() < b.s1_min || s.x() > b.s1_max);
+    const bool off2 = !b.s2_periodic && (s.y() < b.s2_min || s.y() > b.s2_max);
+    if (off1 || off2) {
+      return path.describe() + " leaves the " + surface.typeName() + " at u = " + formatNumber(std::round(u * 1e4) / 1e4) +
+             " (" + (off1 ? "s1" : "s2") + " outside its bounds); expected at least the border margin 2*delta + eps_d = " +
+             formatNumber(belt.borderMargin()) + " m inside the border everywhere (docs/geometry.md, Open surfaces)";
+    }
     const double inset = surface.borderInsets(surface.point(s.x(), s.y())).smallest();
     if (inset < worst) {
       worst = inset;

@@ -101,10 +101,17 @@ std::vector<Face> solidCylinderFaces(double r, double L) {
   const auto at = [](double rho, double a, double z) {
     return Vector3d(rho * std::cos(lerp(-kPi, kPi, a)), rho * std::sin(lerp(-kPi, kPi, a)), z);
   };
+  // A cap as the square [−r, r]² pulled onto the disk (no polar singularity at its centre).
+  const auto cap = [r](double a, double b, double z) {
+    Vector3d p(lerp(-r, r, a), lerp(-r, r, b), z);
+    const double rho = std::hypot(p.x(), p.y());
+    if (rho > r) p.head<2>() *= r / rho;
+    return p;
+  };
   return {
       {[=](double a, double b) { return at(r, a, lerp(-L, L, b)); }, true},
-      {[=](double a, double b) { return at(r * b, a, L); }, true},
-      {[=](double a, double b) { return at(r * b, a, -L); }, true},
+      {[=](double a, double b) { return cap(a, b, L); }},
+      {[=](double a, double b) { return cap(a, b, -L); }},
   };
 }
 

@@ -49,7 +49,9 @@ TEST(ScenarioBuilder, BorderMarginIsRefusedNamingTheField) {
   past.task.path.type = "ellipse";
   past.task.path.start_at_target = true;
   past.task.path.radii_s1s2 = Eigen::Vector2d(0.3, 0.06);  // reaches x = −0.5, past the −x edge
-  expectError(past, "task.path", "m of the Plane's border at u = ");
+  expectError(past, "task.path", "leaves the Plane at u = ");
+  past.task.path.radii_s1s2 = Eigen::Vector2d(0.2, 0.06);  // to x = −0.3, 0.05 m inside the −x edge
+  expectError(past, "task.path", "comes within 0.05 m of the Plane's border at u = 0.");
   ScenarioSpec start = wallSpec();
   start.task.start_tool_position = Eigen::Vector3d(0.36, -0.3, 0.0);  // 5 cm from the +x edge
   expectError(start, "task.start_tool_position", "the tip centre is 0.051 m from the Plane's border");
