@@ -168,7 +168,9 @@ TEST(BeltZone, StateFieldsAndGradients) {
       EXPECT_EQ(st.h, zone.h(p));
       EXPECT_EQ(st.grad_h, zone.hGradient(p));
       EXPECT_EQ(st.grad_h, pr.gradient);
-      EXPECT_EQ(st.region, zone.regionOf(st.h));
+      // A bounded surface's belt ends δ + ε_d inside its border (test_belt_border.cpp).
+      const BeltRegion by_level = zone.regionOf(st.h);
+      EXPECT_EQ(st.region, st.border_clearance < 0.0 && by_level != BeltRegion::Inside ? BeltRegion::Outside : by_level);
       if (std::abs(pr.signed_distance) > 1e-4) {
         expectGradient(st.grad_h, centralGradient([&](const Vector3d& x) { return zone.h(x); }, p),
                        surface->typeName() + " grad h");
@@ -201,8 +203,8 @@ TEST(BeltZone, ValidatesAgainstTheSmallestRadiusOfCurvature) {
   // 2δ < ρ_m but ε_d + δ ≥ ρ_m: the inner offset would fold.
   expectInvalid([&] { BeltZone(kPaperSurface, 0.04, 0.05, kTip); }, {"eps_d + delta", "0.09", "rho_m = 0.08333333333"});
   EXPECT_NO_THROW(BeltZone(kPaperSurface, 0.04, 0.04, kTip));
-  // A plane has ρ_m = inf: any δ.
-  EXPECT_NO_THROW(BeltZone(Plane(Eigen::Isometry3d::Identity(), 1.0, 1.0), 10.0, 5.0, kTip));
+  // A plane has ρ_m = inf: any δ its slab is deep enough for (δ + ε_d − r_tip < T/2).
+  EXPECT_NO_THROW(BeltZone(Plane(Eigen::Isometry3d::Identity(), 1.0, 1.0, 40.0), 10.0, 5.0, kTip));
   // A cylinder's ρ_m is its radius.
   expectInvalid([&] { BeltZone(Cylinder(Eigen::Isometry3d::Identity(), 0.1, 1.0), 0.05, 0.0, 0.0); }, {"delta = 0.05", "rho_m = 0.1", "Cylinder"});
 }
