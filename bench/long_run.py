@@ -38,6 +38,10 @@ def run(duration: float, log_every: int = 40):
     from surfctl import load_scenario
 
     base = load_scenario("paper")
+    # Laps repeat a path without a lead-in (docs/navigation.md §4.1): the paper's loop placed to
+    # start at the target.
+    loop = dataclasses.replace(base.task.path, start_at_target=True, center_s1s2=None, start_angle=0.0)
+    base = dataclasses.replace(base, task=dataclasses.replace(base.task, path=loop))
     probe = surfctl.Simulation(base)
     lap_time = probe.lifted.trajectory.duration
     pre = 8.0  # approach (~2.4 s) + stabilize (4 s) + margin

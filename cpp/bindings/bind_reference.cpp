@@ -17,6 +17,7 @@
 #include "struct_helpers.hpp"
 #include "surfctl/geometry/belt_zone.hpp"
 #include "surfctl/reference/joint_trajectory.hpp"
+#include "surfctl/reference/lead_in_path.hpp"
 #include "surfctl/reference/path_lifting.hpp"
 #include "surfctl/geometry/scene.hpp"
 #include "surfctl/reference/surface_ik.hpp"
@@ -274,6 +275,29 @@ void bind_reference(py::module_& m) {
       .def_property_readonly("turn_length", &RasterPath::turnLength)
       .def_property_readonly("bulge", &RasterPath::bulge)
       .def_property_readonly("length", &RasterPath::length);
+
+  // A path that starts away from the tool: the destination merges onto it (lead_in_path.hpp).
+  auto sharedPath = [](const SurfacePath& path) { return std::shared_ptr<const SurfacePath>(path.clone()); };
+  py::class_<LeadInPath, SurfacePath>(m, "LeadInPath",
+                                      "Destination curve from `from` merging onto `path` by u = merge_fraction")
+      .def(py::init([sharedPath](const SurfacePath& path, const py::object& from, double merge_fraction) {
+             const Eigen::VectorXd f = vectorArg(from, 2, "from");
+             return LeadInPath(sharedPath(path), Eigen::Vector2d(f[0], f[1]), merge_fraction);
+           }),
+           py::arg("path"), py::arg("from"), py::arg("merge_fraction"))
+      .def_property_readonly("path", [](const LeadInPath& p) { return p.path().clone(); })
+      .def_property_readonly("from_params", [](const LeadInPath& p) { return Eigen::Vector2d(p.from()); })
+      .def_property_readonly("offset", [](const LeadInPath& p) { return Eigen::Vector2d(p.offset()); })
+      .def_property_readonly("merge_fraction", &LeadInPath::mergeFraction)
+      .def("merged", &LeadInPath::merged, py::arg("u"), "the merge weight b(u) in [0, 1]");
+  m.def(
+      "destination_path",
+      [sharedPath](const SurfacePath& path, const py::object& from, double merge_fraction) {
+        const Eigen::VectorXd f = vectorArg(from, 2, "from");
+        return destinationPath(sharedPath(path), Eigen::Vector2d(f[0], f[1]), merge_fraction)->clone();
+      },
+      py::arg("path"), py::arg("from"), py::arg("merge_fraction"),
+      "the curve to lift for `path` with the tool at `from`: the path itself, or a LeadInPath onto it");
 
   // ------------------------------------------------------------------ lifting
   py::class_<PathLiftingOptions> lift_opts(m, "PathLiftingOptions", "Options of lift_path. Keyword-constructible.");

@@ -20,7 +20,7 @@ from .spec import FaultSpec, ForceMonitorSpec, ObstacleSpec, Scenario, SensorFau
 
 __all__ = ["rpy_matrix", "build_model", "build_surface", "build_obstacle", "build_belt", "build_body_model",
            "body_model_report", "build_scene",
-           "build_params", "build_options", "build_faults", "build_force_monitor", "build_path",
+           "build_params", "build_options", "build_faults", "build_force_monitor", "build_path", "build_destination",
            "build_lifting_options", "NAVIGATION_PARAMETERS", "KINEMATIC_PARAMETERS", "DYNAMIC_PARAMETERS"]
 
 _PLANTS = {"ode": _core.PlantKind.ODE, "double_integrator": _core.PlantKind.DOUBLE_INTEGRATOR,
@@ -254,6 +254,11 @@ def build_path(s: Scenario, target_params: np.ndarray) -> Optional[_core.Surface
         corner = np.asarray(target_params) if p.start_at_target else np.array(p.corner_s1s2)
         return _core.RasterPath(corner, p.width_s1, p.height_s2, p.passes)
     return None
+
+
+def build_destination(s: Scenario, path: _core.SurfacePath, target_params: np.ndarray) -> _core.SurfacePath:
+    """The curve to lift: `path` itself when it starts at the target, else the lead-in onto it (LeadInPath)."""
+    return _core.destination_path(path, np.asarray(target_params), s.task.path.lead_in)
 
 
 def build_lifting_options(s: Scenario, sample_period: Optional[float] = None, min_duration: Optional[float] = None,

@@ -156,7 +156,7 @@ _PATH_KEYS = {
     "raster": ("corner_s1s2", "width_s1", "height_s2", "passes", "start_at_target"),
     "none": (),
 }
-_LIFT_KEYS = ("alpha", "min_duration", "steps", "joint_margin", "clearance_margin", "laps")
+_LIFT_KEYS = ("alpha", "min_duration", "steps", "joint_margin", "clearance_margin", "laps", "lead_in")
 
 
 def _read_path(data: Any, source: Optional[str]) -> PathSpec:
@@ -173,8 +173,9 @@ def _read_path(data: Any, source: Optional[str]) -> PathSpec:
         alpha=t.get("alpha", positive, d.alpha), min_duration=t.get("min_duration", non_negative, d.min_duration),
         steps=t.get("steps", integer, d.steps, 10), joint_margin=t.get("joint_margin", non_negative, d.joint_margin),
         clearance_margin=t.get("clearance_margin", non_negative, d.clearance_margin),
-        laps=t.get("laps", integer, d.laps, 1))
+        laps=t.get("laps", integer, d.laps, 1), lead_in=t.get("lead_in", positive, d.lead_in))
     check_interval("task.path.alpha", kw["alpha"], source, lambda v: v <= 1.0, "in (0, 1]")
+    check_interval("task.path.lead_in", kw["lead_in"], source, lambda v: v <= 1.0, "in (0, 1]")
     if kind == "ellipse":
         radii = t.need("radii_s1s2", positive_vector, 2)
         kw.update(radii_s1s2=radii, start_angle=t.get("start_angle", number, 0.0),

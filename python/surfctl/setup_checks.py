@@ -34,14 +34,15 @@ import numpy as np
 from . import _core
 from ._format import count, number, value, vector
 from .build import (
-    build_belt, build_body_model, build_lifting_options, build_model, build_obstacle, build_path, build_scene, build_surface,
+    build_belt, build_body_model, build_destination, build_lifting_options, build_model, build_obstacle, build_path,
+    build_scene, build_surface,
 )
 from .errors import ScenarioError
 from .spec import Scenario
 
 __all__ = ["TARGET_TOLERANCE", "MAX_PATH_DURATION", "MAX_RUN_STEPS", "MAX_CONTACT_OMEGA_H", "WARN_CONTACT_OMEGA_H",
            "contact_omega_h", "check_contact_resolution", "check_geometry", "check_run_length",
-           "check_laps_run_length", "check_target", "check_obstacles", "check_start", "check_scene",
+           "check_laps_run_length", "check_lead_in_laps", "check_target", "check_obstacles", "check_start", "check_scene",
            "check_path_time_scaling", "check_scene_setup", "check_reference_setup", "check_setup"]
 
 #: m: the target's distance to the surface above which it is refused (below, its closest
@@ -95,6 +96,15 @@ def check_laps_run_length(s: Scenario, lap_duration: float) -> None:
         raise ScenarioError("task.path.laps", f"got {laps}: {laps} laps of {number(lap_duration, 4)} s need "
                             f"{number(steps, 4)} control steps, expected at most {count(MAX_RUN_STEPS)} (the log is "
                             "pre-allocated; set simulation.max_duration)", s.source)
+
+
+def check_lead_in_laps(s: Scenario, path, destination, target_params: np.ndarray) -> None:
+    """A path that starts away from the target is reached by its lead-in once: laps must be 1."""
+    laps = s.task.path.laps
+    if isinstance(destination, _core.LeadInPath) and laps > 1:
+        raise ScenarioError("task.path.laps", f"got {laps} with a path that starts away from the target (its start "
+                            f"(s1, s2) = {vector(path.params(0.0))}, the target's {vector(target_params)}); expected 1 "
+                            "(the lead-in onto the path is run once)", s.source)
 
 
 # --------------------------------------------------------------------------- geometry
@@ -301,7 +311,7 @@ def check_path_time_scaling(sim) -> None:
     if pl.type == "none":
         return
     try:
-        path = build_path(s, np.asarray(sim.target.params))
+        path = build_destination(s, build_path(s, np.asarray(sim.target.params)), np.asarray(sim.target.params))
         opts = build_lifting_options(s, sample_period=1e15, min_duration=0.0, steps=min(pl.steps, 200))
         probe = _core.lift_path_detailed(sim.model, sim.scene, sim.belt, path, sim.q_target, opts)
     except (RuntimeError, ValueError):

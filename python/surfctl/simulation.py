@@ -19,7 +19,7 @@ import numpy as np
 from . import _core, _format, setup_checks
 from .build import (
     body_model_report, build_belt, build_body_model, build_lifting_options, build_model, build_options, build_params,
-    build_path, build_scene, build_surface,
+    build_destination, build_path, build_scene, build_surface,
 )
 from .enums import collision_name, phase_name
 from .errors import ScenarioError
@@ -112,8 +112,13 @@ class Simulation:
         if s.task.path.type != "none":
             try:
                 self.path = build_path(s, np.asarray(self.target.params))
-                self.lifted = _core.lift_path_detailed(self.model, self.scene, self.belt, self.path, self.q_target,
+                # A path that starts elsewhere is reached by a lead-in: the destination merges onto it.
+                destination = build_destination(s, self.path, np.asarray(self.target.params))
+                setup_checks.check_lead_in_laps(s, self.path, destination, np.asarray(self.target.params))
+                self.lifted = _core.lift_path_detailed(self.model, self.scene, self.belt, destination, self.q_target,
                                                        build_lifting_options(s))
+            except ScenarioError:
+                raise
             except (RuntimeError, ValueError) as exc:
                 raise ScenarioError("task.path", f"the path cannot be tracked: {exc}", s.source) from None
 

@@ -102,6 +102,8 @@ class PathSpec:
     joint_margin: float = 0.1                #: rad, required along the reference
     clearance_margin: float = 0.02           #: m, required along the reference
     laps: int = 1                            #: laps tracked back to back (an open joint path: back and forth)
+    lead_in: float = 0.3                     #: share of u over which the destination merges onto a path that
+                                             #: starts away from the target (LeadInPath); in (0, 1]
 
 
 @dataclass(frozen=True)

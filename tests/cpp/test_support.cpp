@@ -30,6 +30,14 @@ const ScenarioSpec& paperSpec() {
   return spec;
 }
 
+ScenarioSpec paperSpecWithTheLoopAtTheTarget() {
+  ScenarioSpec spec = paperSpec();
+  spec.task.path.start_at_target = true;
+  spec.task.path.center_s1s2.reset();
+  spec.task.path.start_angle = 0.0;
+  return spec;
+}
+
 Eigen::VectorXd randomConfiguration(const RobotModel& model, std::mt19937& rng, double margin) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Eigen::VectorXd q(model.dof());

@@ -24,6 +24,10 @@ Eigen::Isometry3d toolPoseAt(const RobotModel& model, const Eigen::VectorXd& q);
 /// instead of repeating its numbers.
 const ScenarioSpec& paperSpec();
 
+/// paperSpec() with its loop started at the target (start_at_target, start_angle 0): the path
+/// without the lead-in the paper's own start 0.19 m away needs (docs/navigation.md §4.1).
+ScenarioSpec paperSpecWithTheLoopAtTheTarget();
+
 /// The message of the ScenarioError that buildScenario(spec) throws; "" when it builds.
 std::string buildError(const ScenarioSpec& spec);
 

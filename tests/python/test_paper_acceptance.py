@@ -37,11 +37,15 @@ def test_paper_scenario_meets_every_claim(paper_run):
     assert summary["stabilize_force_mean"] == pytest.approx(F_d, rel=0.05)
     assert summary["track_error_max_second_half"] <= 1e-2
     assert summary["track_force_mean"] == pytest.approx(F_d, rel=0.10)
+    # The paper's Fig. 6: tracking begins 0.19 m from the path's first point (the path starts
+    # away from the stabilization target; the lead-in of docs/navigation.md §4.1).
+    assert summary["track_error_initial"] == pytest.approx(0.19, abs=0.005)
     # Regression bounds near today's measured values (docs/scenario.md), so a change that
     # makes the run worse but stays inside the paper's bounds is caught: max ratio 0.980,
     # joint margin 0.574 rad, obstacle clearance >= 0.101 m (a lower bound: docs/scenario.md),
-    # region clearance 0.160 m, contact at step 934 (943 before the target was chosen by travel
-    # time, docs/reference.md §3), stabilization 1.6e-14 m and 2.0000 N, tracking 6.0e-6 m and 2.00002 N.
+    # region clearance 0.166 m, contact at step 934 (943 before the target was chosen by travel
+    # time, docs/reference.md §3), stabilization 1.6e-14 m and 2.0000 N, tracking from 0.1898 m
+    # to 5.5e-6 m (second half) at 2.00001 N (measured before the rebase onto the travel-time target).
     assert summary["max_joint_velocity_ratio"] <= 0.99
     assert summary["min_joint_limit_margin"] >= 0.5
     assert summary["min_obstacle_clearance"] >= 0.09
@@ -50,6 +54,7 @@ def test_paper_scenario_meets_every_claim(paper_run):
     assert summary["stabilize_final_position_error"] <= 1e-9
     assert summary["stabilize_force_mean"] == pytest.approx(F_d, rel=1e-3)
     assert summary["track_error_max_second_half"] <= 2e-5
+    assert summary["track_error_initial"] == pytest.approx(0.18976, abs=1e-4)
     assert summary["track_force_mean"] == pytest.approx(F_d, rel=2e-3)
     print(f"realtime factor {summary['realtime_factor']:.1f}x, controller step median "
           f"{summary['controller_step_us_median']:.1f} us")

@@ -177,8 +177,10 @@ def test_plant_faults_need_the_ode_plant():
 def test_laps_repeat_without_drift_and_log_every_decimates():
     # The long run (bench/long_run.py, docs/robustness.md §3) in small: three laps, logged at
     # 40 Hz. Laps 1 and 3 run forward, lap 2 backward; 1 and 3 must agree.
+    # Laps repeat a path without a lead-in: the paper's loop placed to start at the target.
     s = load_scenario("paper")
-    s = dataclasses.replace(s, task=dataclasses.replace(s.task, path=dataclasses.replace(s.task.path, laps=3)),
+    loop = dataclasses.replace(s.task.path, laps=3, start_at_target=True, center_s1s2=None, start_angle=0.0)
+    s = dataclasses.replace(s, task=dataclasses.replace(s.task, path=loop),
                             simulation=dataclasses.replace(s.simulation, log_every=10))
     sim = Simulation(s)
     log = sim.run()

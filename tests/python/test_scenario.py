@@ -52,7 +52,7 @@ def test_paper_scenario_loads(paper_dict):
         for i, (spec, table) in enumerate(zip(getattr(s, name), paper_dict[name])):
             _assert_read_as_written(spec, table, f"{name}[{i}]")
     assert math.isclose(s.eps_d, paper_dict["task"]["desired_force"] / paper_dict["surface"]["stiffness"])
-    assert s.surface.type == "ellipsoid" and s.task.path.type == "ellipse" and s.task.path.start_at_target
+    assert s.surface.type == "ellipsoid" and s.task.path.type == "ellipse" and not s.task.path.start_at_target
     assert s.controller.type == "dynamic" and s.plant.type == "ode"
     # What the file leaves out takes the defaults; gains stay at the C++ defaults.
     assert s.robot.position_lower is None and s.task.path.laps == 1
@@ -128,6 +128,10 @@ def test_value_ranges(paper_dict):
     expect_error(paper_dict, lambda d: d["regions"][2].update(radius=-0.1), "regions[2].radius", "> 0")
     expect_error(paper_dict, lambda d: d["surface"].update(damping=-1.0), "surface.damping", ">= 0")
     expect_error(paper_dict, lambda d: d["task"]["path"].update(alpha=1.5), "task.path.alpha", "(0, 1]")
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(lead_in=1.5), "task.path.lead_in", "got 1.5,",
+                 "(0, 1]")
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(lead_in=-0.5), "task.path.lead_in", "got -0.5,",
+                 "> 0")
     expect_error(paper_dict, lambda d: d["sensor"].update(seed=-1), "sensor.seed", ">= 0")
 
 
@@ -203,7 +207,7 @@ def test_path_variants(paper_dict):
                              "passes": 3}
     s = load_modified(paper_dict, raster)
     assert s.task.path.type == "raster" and s.task.path.passes == 3
-    expect_error(paper_dict, lambda d: d["task"]["path"].update(center_s1s2=[0.0, 0.0]), "task.path.center_s1s2",
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(start_at_target=True), "task.path.center_s1s2",
                  "start_at_target")
     s = load_modified(paper_dict, lambda d: d["task"].update(path={"type": "none"}))
     assert s.task.path.type == "none"

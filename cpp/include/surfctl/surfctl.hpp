@@ -31,6 +31,7 @@
 #include "surfctl/reference/path_lifting.hpp"
 #include "surfctl/reference/surface_ik.hpp"
 #include "surfctl/reference/surface_path.hpp"
+#include "surfctl/reference/lead_in_path.hpp"
 
 // control
 #include "surfctl/control/dynamic_controller.hpp"

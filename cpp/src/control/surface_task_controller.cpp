@@ -91,11 +91,24 @@ SurfaceTaskController::SurfaceTaskController(std::shared_ptr<const RobotModel> m
       arc_[k] = arc_[k - 1] + (x - prev).norm();
       prev = x;
     }
-    // The surface path must be the one lifted into `path`: it starts at the tool point of q_target.
-    const double gap = (targetOnPath(0.0) - x_target_).norm();
-    if (gap > 1e-5) {
-      throw std::invalid_argument("TaskPlan: surface_path starts " + formatNumber(gap) +
-                                  " m from the tool point at q_target; it must be the path lifted into `path`");
+    // The surface path must be the one lifted into `path`, or the one a lead-in (LeadInPath)
+    // merges onto: either way `path` ends at its end.
+    Eigen::VectorXd q1(n), qd1(n), qdd1(n);
+    task_.path->sample(task_.path->endTime(), q1, qd1, qdd1);
+    model_->forwardKinematics(data_, q1);
+    const double end_gap = (targetOnPath(1.0) - model_->toolPoint(data_)).norm();
+    if (end_gap > 1e-5) {
+      throw std::invalid_argument("TaskPlan: surface_path ends " + formatNumber(end_gap) +
+                                  " m from the tool point at the end of `path`; it must be the path lifted into "
+                                  "`path` (or the path its lead-in merges onto)");
+    }
+    // A path that starts away from q_target is reached by its lead-in once; a second lap would
+    // run the lead-in again (or backwards), away from the path.
+    const double start_gap = (targetOnPath(0.0) - x_target_).norm();
+    if (start_gap > 1e-5 && task_.path_laps > 1) {
+      throw std::invalid_argument("TaskPlan: path_laps = " + std::to_string(task_.path_laps) + " with a path that starts " +
+                                  formatNumber(start_gap) + " m from the tool point at q_target; expected 1 (the " +
+                                  "lead-in onto the path is run once)");
     }
   }
   reset(0.0);

@@ -15,6 +15,7 @@
 #include "surfctl/geometry/plane.hpp"
 #include "surfctl/geometry/sphere.hpp"
 #include "surfctl/model/format.hpp"
+#include "surfctl/reference/lead_in_path.hpp"
 
 namespace surfctl {
 
@@ -479,6 +480,13 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
   if (ps.type != "none") {
     try {
       path = buildSurfacePath(s, target->params);
+      // A path that starts elsewhere is reached by a lead-in: the destination merges onto it.
+      const std::shared_ptr<const SurfacePath> destination = destinationPath(path, target->params, ps.lead_in);
+      if (destination != path && ps.laps > 1) {
+        fail(s, "task.path.laps", "got " + std::to_string(ps.laps) + " with a path that starts away from the target "
+                                  "(its start (s1, s2) = " + vec(path->params(0.0)) + ", the target's " +
+                                  vec(target->params) + "); expected 1 (the lead-in onto the path is run once)");
+      }
       PathLiftingOptions lifting;
       lifting.alpha = ps.alpha;
       lifting.sample_period = s.plant.period;
@@ -486,7 +494,9 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
       lifting.steps = ps.steps;
       lifting.joint_margin = ps.joint_margin;
       lifting.clearance_margin = ps.clearance_margin;
-      lifted = liftPath(model, scene, *belt, *path, target->q, lifting);
+      lifted = liftPath(model, scene, *belt, *destination, target->q, lifting);
+    } catch (const ScenarioError&) {
+      throw;
     } catch (const std::exception& e) {
       fail(s, "task.path", std::string("the path cannot be tracked: ") + e.what());
     }

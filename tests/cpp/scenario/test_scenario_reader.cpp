@@ -89,8 +89,10 @@ TEST(ScenarioReader, PaperSpecValues) {
   EXPECT_EQ(s.task.stabilize_duration, 4.0);
   EXPECT_EQ(s.task.track_settle, 1.0);
   EXPECT_EQ(s.task.path.type, "ellipse");
-  EXPECT_TRUE(s.task.path.start_at_target);
-  EXPECT_FALSE(s.task.path.center_s1s2);
+  EXPECT_FALSE(s.task.path.start_at_target);  // the path starts 0.19 m from the target (a lead-in)
+  EXPECT_EQ(*s.task.path.center_s1s2, Eigen::Vector2d(-1.0357, 0.3854));
+  EXPECT_EQ(s.task.path.start_angle, 4.34);
+  EXPECT_EQ(s.task.path.lead_in, 0.3);
   EXPECT_EQ(*s.task.path.radii_s1s2, Eigen::Vector2d(0.25, 0.15));
   EXPECT_EQ(s.task.path.alpha, 0.5);
   EXPECT_EQ(s.task.path.steps, 1000);  // defaults of what the file leaves out
@@ -132,7 +134,7 @@ TEST(ScenarioReader, WrongTypeIsNamedWithTheValue) {
             "variant.toml: surface.stiffness: got 'hard' (a string), expected a number");
   EXPECT_EQ(parseError(paperWith("substeps = 5", "substeps = 5.0")),
             "variant.toml: plant.substeps: got 5.0 (a float), expected an integer");
-  EXPECT_EQ(parseError(paperWith("start_at_target = true", "start_at_target = 1")),
+  EXPECT_EQ(parseError(paperWith("lead_in = 0.3", "lead_in = 0.3\nstart_at_target = 1")),
             "variant.toml: task.path.start_at_target: got 1 (an integer), expected true or false");
   EXPECT_EQ(parseError(paperWith("semi_axes = [0.75, 0.25, 0.35]", "semi_axes = [0.75, 0.25]")),
             "variant.toml: surface.semi_axes: got [0.75, 0.25] (2 entries), expected an array of 3 numbers");
@@ -156,6 +158,10 @@ TEST(ScenarioReader, OutOfRangeValueIsNamedWithTheValue) {
             "variant.toml: plant.period: got -1e-09, expected a number > 0");
   EXPECT_EQ(parseError(paperWith("alpha = 0.5", "alpha = 1.5")),
             "variant.toml: task.path.alpha: got 1.5, expected a number in (0, 1]");
+  EXPECT_EQ(parseError(paperWith("lead_in = 0.3", "lead_in = 1.5")),
+            "variant.toml: task.path.lead_in: got 1.5, expected a number in (0, 1]");
+  EXPECT_EQ(parseError(paperWith("lead_in = 0.3", "lead_in = -0.5")),
+            "variant.toml: task.path.lead_in: got -0.5, expected a number > 0");
   EXPECT_EQ(parseError(paperWith("substeps = 5", "substeps = 0")),
             "variant.toml: plant.substeps: got 0, expected an integer >= 1");
   EXPECT_EQ(parseError(paperWith("seed = 0", "seed = 4294967296")),
@@ -189,7 +195,7 @@ TEST(ScenarioReader, ConsistencyAndExclusiveFields) {
   EXPECT_NE(parseError(paperWith("type = \"ode\"", "type = \"kinematic\"")).find("controller.type: got \"dynamic\" "
                                                                                  "with plant.type = \"kinematic\""),
             std::string::npos);
-  EXPECT_NE(parseError(paperWith("start_at_target = true", "start_at_target = true\ncenter_s1s2 = [0.0, 0.0]"))
+  EXPECT_NE(parseError(paperWith("lead_in = 0.3", "lead_in = 0.3\nstart_at_target = true"))
                 .find("task.path.center_s1s2: given together with start_at_target = true"),
             std::string::npos);
   EXPECT_NE(parseError(paperWith("[task]\n", "[task]\nstart_joints = [0, 0, 0, 0, 0, 0, 0]\n"))
@@ -248,9 +254,12 @@ TEST(ScenarioReader, OtherSurfaceTypesAndPaths) {
 
   const std::string raster = paperWith("type = \"ellipse\"", "type = \"raster\"\nwidth_s1 = 0.2\nheight_s2 = 0.1\npasses = 3");
   // The unknown key reported is the first in the file, as in Python.
-  EXPECT_NE(parseError(raster).find("task.path.start_angle: unknown key"), std::string::npos) << parseError(raster);
+  EXPECT_NE(parseError(raster).find("task.path.center_s1s2: unknown key"), std::string::npos) << parseError(raster);
   std::string ok = raster;
-  for (const char* line : {"start_angle = 0.0", "radii_s1s2 = [0.25, 0.15]"}) ok.erase(ok.find(line), std::string(line).size());
+  for (const char* line : {"center_s1s2 = [-1.0357, 0.3854]", "start_angle = 4.34", "radii_s1s2 = [0.25, 0.15]"}) {
+    ok.erase(ok.find(line), std::string(line).size());
+  }
+  ok.replace(ok.find("lead_in = 0.3"), std::string("lead_in = 0.3").size(), "lead_in = 0.3\nstart_at_target = true");
   const ScenarioSpec r = parseScenario(ok);
   EXPECT_EQ(r.task.path.type, "raster");
   EXPECT_EQ(*r.task.path.passes, 3);

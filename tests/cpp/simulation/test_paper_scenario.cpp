@@ -61,7 +61,9 @@ RunMetrics measure(const Simulation& sim) {
     m.stabilize_force_mean = sum / n;
   }
   if (track_begin >= 0) {
-    const int from = track_begin + static_cast<int>(0.2 * (track_end - track_begin));
+    // The second half, as the paper's claim: the first part is the lead-in onto a path that
+    // starts 0.19 m from the stabilization target (docs/navigation.md §4.1).
+    const int from = track_begin + static_cast<int>(0.5 * (track_end - track_begin));
     for (int k = from; k <= track_end; ++k) {
       m.track_error_late = std::max(m.track_error_late, (log.tool.col(k) - log.target.col(k)).norm());
       force_sum += log.normal_force[k];

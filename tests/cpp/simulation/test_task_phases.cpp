@@ -132,6 +132,7 @@ TEST(TaskPhases, ResetRestartsTheApproach) {
 // paper's bound is caught.
 struct RunFigures {
   double max_ratio = 0.0, stabilize_error = NAN, stabilize_force = NAN, track_error_late = 0.0, track_force = NAN;
+  double track_error_initial = NAN;
   int collisions = 0;
 };
 
@@ -151,6 +152,7 @@ RunFigures figures(const Simulation& sim) {
   if (tr.count() > 0) {
     double sum = 0.0;
     const int half = tr.first + tr.count() / 2;
+    f.track_error_initial = (log.tool.col(tr.first) - log.target.col(tr.first)).norm();
     for (int k = tr.first; k <= tr.last; ++k) {
       sum += log.normal_force[k];
       if (k >= half) f.track_error_late = std::max(f.track_error_late, (log.tool.col(k) - log.target.col(k)).norm());
@@ -172,8 +174,9 @@ TEST(PaperRegression, DefaultRunStaysNearItsMeasuredFigures) {
   ASSERT_TRUE(sim.finished()) << sim.stopReason();
   const RunFigures f = figures(sim);
   const double F_d = s.desired_force;
-  std::printf("[ default ] max ratio %.4f, stabilize %.3g m / %.5f N, track late %.3g m / %.5f N\n", f.max_ratio,
-              f.stabilize_error, f.stabilize_force, f.track_error_late, f.track_force);
+  std::printf("[ default ] max ratio %.4f, stabilize %.3g m / %.5f N, track from %.4f m, late %.3g m / %.5f N\n",
+              f.max_ratio, f.stabilize_error, f.stabilize_force, f.track_error_initial, f.track_error_late,
+              f.track_force);
   // The paper's bounds.
   EXPECT_LE(f.max_ratio, 1.0);
   EXPECT_EQ(f.collisions, 0);
@@ -181,7 +184,10 @@ TEST(PaperRegression, DefaultRunStaysNearItsMeasuredFigures) {
   EXPECT_NEAR(f.stabilize_force, F_d, 0.05 * F_d);
   EXPECT_LE(f.track_error_late, 1e-2);
   EXPECT_NEAR(f.track_force, F_d, 0.10 * F_d);
-  // Regression bounds near the measured values (0.980, 1.1e-12 m, 2.0000 N, 6.3e-6 m, 2.0000 N).
+  // The paper's Fig. 6: the path starts 0.19 m from the stabilization target.
+  EXPECT_NEAR(f.track_error_initial, 0.19, 5e-3);
+  // Regression bounds near the measured values (0.980, 1.1e-12 m, 2.0000 N, 0.1898 m, 5.5e-6 m, 2.0000 N).
+  EXPECT_NEAR(f.track_error_initial, 0.18976, 1e-4);
   EXPECT_LE(f.max_ratio, 0.99);
   EXPECT_LE(f.stabilize_error, 1e-9);
   EXPECT_NEAR(f.stabilize_force, F_d, 1e-3 * F_d);

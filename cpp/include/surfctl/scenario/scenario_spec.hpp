@@ -88,6 +88,9 @@ struct PathSpec {
   double joint_margin = 0.1;     ///< rad, required along the reference
   double clearance_margin = 0.02;  ///< m, required along the reference
   int laps = 1;                  ///< laps tracked back to back
+  /// Share of u over which the destination merges onto a path that starts away from the
+  /// target (LeadInPath); in (0, 1].
+  double lead_in = 0.3;
 };
 
 struct TaskSpec {
