@@ -326,8 +326,10 @@ def test_target_unreachable(paper_dict):
 
 
 def test_path_through_a_surface_region(paper_dict):
-    expect_setup_error(paper_dict, lambda d: d["task"]["path"].update(radii_s1s2=[0.6, 0.3]), "task.path",
-                       "enters surface region 0", "re-plan the path")
+    def widened_from_the_target(d):  # the paper's loop started at the target, widened into region 0
+        d["task"]["path"].pop("center_s1s2")
+        d["task"]["path"].update(radii_s1s2=[0.6, 0.3], start_at_target=True, start_angle=0.0)
+    expect_setup_error(paper_dict, widened_from_the_target, "task.path", "enters surface region 0", "re-plan the path")
 
 
 def test_path_that_cannot_be_time_scaled_under_the_velocity_limits(paper_dict):
@@ -398,7 +400,8 @@ def test_run_lengths_are_bounded(paper_dict):
 
 def test_too_many_laps_are_refused_at_set_up(paper_dict):
     paper_dict = copy.deepcopy(paper_dict)
-    paper_dict["task"]["path"]["laps"] = 10 ** 6
+    paper_dict["task"]["path"].pop("center_s1s2")  # laps repeat a loop that starts at the target (no lead-in)
+    paper_dict["task"]["path"].update(start_at_target=True, start_angle=0.0, laps=10 ** 6)
     s = scenario_from_dict(paper_dict, source="inline")
     with pytest.raises(ScenarioError) as info:
         surfctl.Simulation(s)

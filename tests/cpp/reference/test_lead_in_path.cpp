@@ -49,6 +49,9 @@ TEST(LeadInPath, DerivativesMatchFiniteDifferencesAndAreC2AtTheMerge) {
   const LeadInPath lead(ellipse(), kFrom, 0.25);
   const double h = 1e-6;
   for (int k = 1; k < 400; ++k) {
+    // Not at the merge itself: the third derivative jumps there, so the central difference of
+    // ds/du is off by O(h) (the continuity of d²s/du² is checked below).
+    if (k == 100) continue;
     const double u = k / 400.0;
     const Eigen::Vector2d d1 = (lead.params(u + h) - lead.params(u - h)) / (2 * h);
     const Eigen::Vector2d d2 = (lead.derivative(u + h) - lead.derivative(u - h)) / (2 * h);
@@ -85,7 +88,7 @@ TEST(LeadInPath, RejectsBadInputs) {
   EXPECT_NE(zero.find("merge_fraction = 0"), std::string::npos) << zero;
   EXPECT_NE(zero.find("expected a value in (0, 1]"), std::string::npos) << zero;
   EXPECT_NE(message([] { LeadInPath(ellipse(), kFrom, 1.5); }).find("merge_fraction = 1.5"), std::string::npos);
-  EXPECT_NE(message([] { LeadInPath(ellipse(), Eigen::Vector2d(NAN, 0.0), 0.3); }).find("from = (nan, 0)"),
+  EXPECT_NE(message([] { LeadInPath(ellipse(), Eigen::Vector2d(NAN, 0.0), 0.3); }).find("from = (nan, "),
             std::string::npos);
   EXPECT_NE(message([] { destinationPath(nullptr, kFrom, 0.3); }).find("path is null"), std::string::npos);
   const LeadInPath lead(ellipse(), kFrom, 0.3);
