@@ -45,7 +45,7 @@ def test_paper_scenario_meets_every_claim(paper_run):
     # joint margin 0.574 rad, obstacle clearance >= 0.101 m (a lower bound: docs/scenario.md),
     # region clearance 0.166 m, contact at step 934 (943 before the target was chosen by travel
     # time, docs/reference.md §3), stabilization 1.6e-14 m and 2.0000 N, tracking from 0.1898 m
-    # to 5.5e-6 m (second half) at 2.00001 N (measured before the rebase onto the travel-time target).
+    # to 4.6e-6 m (second half) at 2.00001 N, max ratio 0.981.
     assert summary["max_joint_velocity_ratio"] <= 0.99
     assert summary["min_joint_limit_margin"] >= 0.5
     assert summary["min_obstacle_clearance"] >= 0.09
