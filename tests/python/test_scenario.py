@@ -52,7 +52,7 @@ def test_paper_scenario_loads(paper_dict):
         for i, (spec, table) in enumerate(zip(getattr(s, name), paper_dict[name])):
             _assert_read_as_written(spec, table, f"{name}[{i}]")
     assert math.isclose(s.eps_d, paper_dict["task"]["desired_force"] / paper_dict["surface"]["stiffness"])
-    assert s.surface.type == "ellipsoid" and s.task.path.type == "ellipse" and s.task.path.start_at_target
+    assert s.surface.type == "ellipsoid" and s.task.path.type == "ellipse" and not s.task.path.start_at_target
     assert s.controller.type == "dynamic" and s.plant.type == "ode"
     # What the file leaves out takes the defaults; gains stay at the C++ defaults.
     assert s.robot.position_lower is None and s.task.path.laps == 1
@@ -128,6 +128,10 @@ def test_value_ranges(paper_dict):
     expect_error(paper_dict, lambda d: d["regions"][2].update(radius=-0.1), "regions[2].radius", "> 0")
     expect_error(paper_dict, lambda d: d["surface"].update(damping=-1.0), "surface.damping", ">= 0")
     expect_error(paper_dict, lambda d: d["task"]["path"].update(alpha=1.5), "task.path.alpha", "(0, 1]")
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(lead_in=1.5), "task.path.lead_in", "got 1.5,",
+                 "(0, 1]")
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(lead_in=-0.5), "task.path.lead_in", "got -0.5,",
+                 "> 0")
     expect_error(paper_dict, lambda d: d["sensor"].update(seed=-1), "sensor.seed", ">= 0")
 
 
@@ -203,7 +207,7 @@ def test_path_variants(paper_dict):
                              "passes": 3}
     s = load_modified(paper_dict, raster)
     assert s.task.path.type == "raster" and s.task.path.passes == 3
-    expect_error(paper_dict, lambda d: d["task"]["path"].update(center_s1s2=[0.0, 0.0]), "task.path.center_s1s2",
+    expect_error(paper_dict, lambda d: d["task"]["path"].update(start_at_target=True), "task.path.center_s1s2",
                  "start_at_target")
     s = load_modified(paper_dict, lambda d: d["task"].update(path={"type": "none"}))
     assert s.task.path.type == "none"
@@ -322,8 +326,10 @@ def test_target_unreachable(paper_dict):
 
 
 def test_path_through_a_surface_region(paper_dict):
-    expect_setup_error(paper_dict, lambda d: d["task"]["path"].update(radii_s1s2=[0.6, 0.3]), "task.path",
-                       "enters surface region 0", "re-plan the path")
+    def widened_from_the_target(d):  # the paper's loop started at the target, widened into region 0
+        d["task"]["path"].pop("center_s1s2")
+        d["task"]["path"].update(radii_s1s2=[0.6, 0.3], start_at_target=True, start_angle=0.0)
+    expect_setup_error(paper_dict, widened_from_the_target, "task.path", "enters surface region 0", "re-plan the path")
 
 
 def test_path_that_cannot_be_time_scaled_under_the_velocity_limits(paper_dict):
@@ -397,7 +403,8 @@ def test_run_lengths_are_bounded(paper_dict):
 
 def test_too_many_laps_are_refused_at_set_up(paper_dict):
     paper_dict = copy.deepcopy(paper_dict)
-    paper_dict["task"]["path"]["laps"] = 10 ** 6
+    paper_dict["task"]["path"].pop("center_s1s2")  # laps repeat a loop that starts at the target (no lead-in)
+    paper_dict["task"]["path"].update(start_at_target=True, start_angle=0.0, laps=10 ** 6)
     s = scenario_from_dict(paper_dict, source="inline")
     with pytest.raises(ScenarioError) as info:
         surfctl.Simulation(s)
