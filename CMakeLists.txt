@@ -22,7 +22,7 @@ if(SURFCTL_BUILD_PYTHON)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
-include(SurfctlDependencies)   # Eigen3, KDL, urdfdom, ODE, with Debian package hints
+include(SurfctlDependencies)   # Eigen3, KDL, urdfdom, ODE, toml++, assimp, with Debian package hints
 
 if(SURFCTL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -42,7 +42,7 @@ target_include_directories(surfctl
     ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
 target_link_libraries(surfctl
   PUBLIC Eigen3::Eigen
-  PRIVATE surfctl::kdl surfctl::urdfdom surfctl::ode surfctl::tomlplusplus)
+  PRIVATE surfctl::kdl surfctl::urdfdom surfctl::ode surfctl::tomlplusplus surfctl::assimp)
 target_compile_options(surfctl PRIVATE -Wall -Wextra -Wpedantic
   $<$<BOOL:${SURFCTL_WARNINGS_AS_ERRORS}>:-Werror>)
 set_target_properties(surfctl PROPERTIES EXPORT_NAME surfctl)

@@ -73,3 +73,14 @@ if(NOT TARGET surfctl::tomlplusplus)
   set_target_properties(surfctl::tomlplusplus PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${SURFCTL_TOMLPLUSPLUS_INCLUDE_DIR}")
 endif()
+
+if(NOT TARGET surfctl::assimp)
+  # assimp reads the URDF collision meshes (STL, OBJ, DAE; cpp/src/geometry/triangle_mesh.cpp).
+  find_package(assimp 5 QUIET CONFIG)
+  if(NOT TARGET assimp::assimp)
+    _surfctl_missing("assimp 5 (Open Asset Import Library)" "libassimp-dev")
+  endif()
+  add_library(surfctl::assimp INTERFACE IMPORTED)
+  set_target_properties(surfctl::assimp PROPERTIES
+    INTERFACE_LINK_LIBRARIES "assimp::assimp")
+endif()

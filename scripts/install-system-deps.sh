@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages surfctl builds against; does nothing when all are there.
 set -euo pipefail
-packages=(build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev liburdfdom-dev libode-dev libtomlplusplus-dev libgtest-dev libbenchmark-dev)
+packages=(build-essential cmake pkg-config libeigen3-dev liborocos-kdl-dev liburdfdom-dev libode-dev libtomlplusplus-dev libassimp-dev libgtest-dev libbenchmark-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

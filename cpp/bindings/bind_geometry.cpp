@@ -17,6 +17,8 @@
 #include "surfctl/geometry/cylinder.hpp"
 #include "surfctl/geometry/ellipsoid.hpp"
 #include "surfctl/geometry/ellipsoid_obstacle.hpp"
+#include "surfctl/geometry/mesh_path.hpp"
+#include "surfctl/geometry/mesh_sphere_covering.hpp"
 #include "surfctl/geometry/plane.hpp"
 #include "surfctl/geometry/sphere.hpp"
 #include "surfctl/geometry/translated_surface.hpp"
@@ -91,9 +93,16 @@ void bindSceneAndClearances(py::module_& m) {
         .def_readonly("skipped", &BodySphereSet::skipped);
   }
   if (!py::hasattr(m, "body_spheres_from_collision_geometry")) {
-    m.def("body_spheres_from_collision_geometry", &bodySpheresFromCollisionGeometry, py::arg("model"),
-          py::arg("spacing_ratio") = 1.0,
-          "Spheres covering every URDF collision primitive of the chain (meshes are reported in .skipped).");
+    m.def(
+        "body_spheres_from_collision_geometry",
+        [](const RobotModel& model, double spacing_ratio, const std::string& urdf_path,
+           const std::vector<std::string>& package_paths) {
+          return bodySpheresFromCollisionGeometry(model, spacing_ratio, MeshSearch{urdf_path, package_paths});
+        },
+        py::arg("model"), py::arg("spacing_ratio") = 1.0, py::arg("urdf_path") = std::string(),
+        py::arg("package_paths") = std::vector<std::string>(),
+        "Spheres covering every URDF collision shape of the chain (shapes that cannot be used are in .skipped); "
+        "meshes resolve against urdf_path and package_paths (docs/body-model.md).");
   }
   {  // LinkBodyModel, BodyModel
     py::class_<LinkBodyModel>(m, "LinkBodyModel", "Where one link's body spheres come from (docs/geometry.md).")
@@ -113,9 +122,43 @@ void bindSceneAndClearances(py::module_& m) {
         .def("missing_description", &BodyModel::missingDescription, py::arg("urdf"));
   }
   if (!py::hasattr(m, "body_model")) {
-    m.def("body_model", &bodyModel, py::arg("model"), py::arg("spacing_ratio") = 1.0,
-          py::arg("explicit_spheres") = std::vector<BodySphere>(),
-          "The covering of every link, explicit spheres replacing the links they name; holes reported per link.");
+    m.def(
+        "body_model",
+        [](const RobotModel& model, double spacing_ratio, const std::vector<BodySphere>& explicit_spheres,
+           const std::string& urdf_path, const std::vector<std::string>& package_paths) {
+          return bodyModel(model, spacing_ratio, explicit_spheres, MeshSearch{urdf_path, package_paths});
+        },
+        py::arg("model"), py::arg("spacing_ratio") = 1.0, py::arg("explicit_spheres") = std::vector<BodySphere>(),
+        py::arg("urdf_path") = std::string(), py::arg("package_paths") = std::vector<std::string>(),
+        "The covering of every link, explicit spheres replacing the links they name; holes reported per link; "
+        "meshes resolve against urdf_path and package_paths (docs/body-model.md).");
+  }
+  {  // Meshes (docs/body-model.md)
+    py::class_<MeshCovering>(m, "MeshCovering", "Spheres covering a mesh, in the mesh's frame (scale applied).")
+        .def_property_readonly("centers",
+                               [](const MeshCovering& c) {
+                                 Eigen::MatrixX3d out(static_cast<Eigen::Index>(c.centers.size()), 3);
+                                 for (std::size_t i = 0; i < c.centers.size(); ++i) {
+                                   out.row(static_cast<Eigen::Index>(i)) = c.centers[i].transpose();
+                                 }
+                                 return out;
+                               })
+        .def_readonly("radii", &MeshCovering::radii)
+        .def_readonly("overshoot", &MeshCovering::overshoot, "m: bound on the union's reach beyond the mesh")
+        .def_readonly("closed", &MeshCovering::closed)
+        .def_readonly("triangles", &MeshCovering::triangles)
+        .def_readonly("vertices", &MeshCovering::vertices);
+  }
+  if (!py::hasattr(m, "resolve_mesh_path")) {
+    m.def("resolve_mesh_path", &resolveMeshPath, py::arg("filename"), py::arg("urdf_path"),
+          py::arg("package_paths") = std::vector<std::string>(), "The file a URDF <mesh filename> names.");
+    m.def(
+        "mesh_covering",
+        [](const std::string& path, const Eigen::Vector3d& scale, double spacing_ratio) {
+          return cachedMeshCovering(path, scale, spacing_ratio);
+        },
+        py::arg("path"), py::arg("scale") = Eigen::Vector3d::Ones().eval(), py::arg("spacing_ratio") = 1.0,
+        "The (cached) sphere covering of a mesh file.");
   }
   if (!py::hasattr(m, "validate_body_spheres")) {
     m.def("validate_body_spheres", &validateBodySpheres, py::arg("model"), py::arg("spheres"));

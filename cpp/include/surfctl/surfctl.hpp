@@ -16,12 +16,15 @@
 #include "surfctl/geometry/cylinder.hpp"
 #include "surfctl/geometry/ellipsoid.hpp"
 #include "surfctl/geometry/ellipsoid_obstacle.hpp"
+#include "surfctl/geometry/mesh_path.hpp"
+#include "surfctl/geometry/mesh_sphere_covering.hpp"
 #include "surfctl/geometry/plane.hpp"
 #include "surfctl/geometry/scene.hpp"
 #include "surfctl/geometry/sphere.hpp"
 #include "surfctl/geometry/surface.hpp"
 #include "surfctl/geometry/surface_region.hpp"
 #include "surfctl/geometry/translated_surface.hpp"
+#include "surfctl/geometry/triangle_mesh.hpp"
 
 // navigation
 #include "surfctl/navigation/navigation_function.hpp"

@@ -1,4 +1,6 @@
 #include "surfctl/geometry/body_sphere_covering.hpp"
+#include "surfctl/geometry/mesh_path.hpp"
+#include "surfctl/geometry/mesh_sphere_covering.hpp"
 #include "surfctl/model/format.hpp"
 
 #include <algorithm>
@@ -31,10 +33,27 @@ double coverSegment(int link, const std::string& name, const Eigen::Isometry3d& 
   return radius;
 }
 
-// Covers one primitive into `out` and sets its overshoot (m); false, with `why`, when the
-// shape cannot be covered.
+// The cached covering of a mesh shape (mesh_sphere_covering.hpp), placed in the link frame.
+bool coverMeshShape(int link, const std::string& name, const CollisionShape& shape, double ratio,
+                    const MeshSearch& search, std::vector<BodySphere>& out, double& overshoot, std::string& why) {
+  try {
+    const std::string path = resolveMeshPath(shape.mesh_filename, search.urdf_path, search.package_paths);
+    const MeshCovering m = cachedMeshCovering(path, shape.size, ratio);
+    for (std::size_t i = 0; i < m.centers.size(); ++i) {
+      out.push_back(BodySphere{link, shape.link_T_shape * m.centers[i], m.radii[i], name + "/" + std::to_string(i)});
+    }
+    overshoot = m.overshoot;
+    return true;
+  } catch (const std::invalid_argument& e) {
+    why = "mesh '" + shape.mesh_filename + "': " + e.what();
+    return false;
+  }
+}
+
+// Covers one collision shape into `out` and sets its overshoot (m); false, with `why`, when
+// the shape cannot be covered.
 bool coverShape(int link, const std::string& name, const CollisionShape& shape, double ratio,
-                std::vector<BodySphere>& out, double& overshoot, std::string& why) {
+                const MeshSearch& search, std::vector<BodySphere>& out, double& overshoot, std::string& why) {
   double s = 0.0;
   switch (shape.type) {
     case CollisionShape::Type::Sphere: {
@@ -77,8 +96,7 @@ bool coverShape(int link, const std::string& name, const CollisionShape& shape, 
       return true;
     }
     case CollisionShape::Type::Mesh:
-      why = "mesh '" + shape.mesh_filename + "'";
-      return false;
+      return coverMeshShape(link, name, shape, ratio, search, out, overshoot, why);
   }
   why = "primitive of zero size";
   return false;
@@ -86,7 +104,8 @@ bool coverShape(int link, const std::string& name, const CollisionShape& shape, 
 
 }  // namespace
 
-BodySphereSet bodySpheresFromCollisionGeometry(const RobotModel& model, double spacing_ratio) {
+BodySphereSet bodySpheresFromCollisionGeometry(const RobotModel& model, double spacing_ratio,
+                                               const MeshSearch& search) {
   if (!std::isfinite(spacing_ratio) || spacing_ratio <= 0.0) {
     throw std::invalid_argument("bodySpheresFromCollisionGeometry: spacing_ratio = " + formatNumber(spacing_ratio) +
                                 ", expected a finite value > 0");
@@ -98,9 +117,9 @@ BodySphereSet bodySpheresFromCollisionGeometry(const RobotModel& model, double s
       const std::string name = links[li].name + "/" + std::to_string(k);
       double overshoot = 0.0;
       std::string why;
-      if (!coverShape(static_cast<int>(li), name, links[li].collisions[k], spacing_ratio, set.spheres, overshoot,
-                      why)) {
-        set.skipped.push_back(name + ": " + why + " (not supported yet; give body spheres explicitly)");
+      if (!coverShape(static_cast<int>(li), name, links[li].collisions[k], spacing_ratio, search, set.spheres,
+                      overshoot, why)) {
+        set.skipped.push_back(name + ": " + why);
       }
     }
   }
@@ -115,7 +134,6 @@ std::string BodyModel::missingDescription(const std::string& urdf) const {
   // One entry per link; repeated shapes (a link of seven meshes of one file) counted, not
   // repeated, so the message stays readable for a whole mesh robot.
   std::string out;
-  bool mesh = false;
   for (const LinkBodyModel& l : links) {
     if (!l.missing) continue;
     if (!out.empty()) out += "; ";
@@ -131,14 +149,13 @@ std::string BodyModel::missingDescription(const std::string& urdf) const {
       const auto n = std::count(l.unusable.begin(), l.unusable.end(), u);
       out += (seen.empty() ? "" : ", ") + (n > 1 ? std::to_string(n) + " x " : std::string()) + u;
       seen.push_back(u);
-      mesh = mesh || u.rfind("mesh ", 0) == 0;
     }
   }
-  if (mesh) out += " (mesh collision geometry is not supported yet)";
   return out;
 }
 
-BodyModel bodyModel(const RobotModel& model, double spacing_ratio, const std::vector<BodySphere>& explicit_spheres) {
+BodyModel bodyModel(const RobotModel& model, double spacing_ratio, const std::vector<BodySphere>& explicit_spheres,
+                    const MeshSearch& search) {
   if (!std::isfinite(spacing_ratio) || spacing_ratio <= 0.0) {
     throw std::invalid_argument("bodyModel: spacing_ratio = " + formatNumber(spacing_ratio) +
                                 ", expected a finite value > 0");
@@ -171,8 +188,8 @@ BodyModel bodyModel(const RobotModel& model, double spacing_ratio, const std::ve
       const std::size_t before = body.spheres.size();
       double overshoot = 0.0;
       std::string why;
-      if (coverShape(link, info.name + "/" + std::to_string(k), info.collisions[k], spacing_ratio, body.spheres,
-                     overshoot, why)) {
+      if (coverShape(link, info.name + "/" + std::to_string(k), info.collisions[k], spacing_ratio, search,
+                     body.spheres, overshoot, why)) {
         l.spheres += static_cast<int>(body.spheres.size() - before);
         l.overshoot = std::max(l.overshoot, overshoot);
       } else {

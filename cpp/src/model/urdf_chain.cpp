@@ -69,6 +69,7 @@ std::vector<CollisionShape> collisionShapes(const urdf::Link& link) {
         const auto& m = static_cast<const urdf::Mesh&>(*col->geometry);
         shape.type = CollisionShape::Type::Mesh;
         shape.mesh_filename = m.filename;
+        shape.size << m.scale.x, m.scale.y, m.scale.z;
         break;
       }
     }

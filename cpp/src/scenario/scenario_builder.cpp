@@ -187,16 +187,24 @@ Eigen::Matrix3d rpyMatrix(const Eigen::Vector3d& rpy) {
   return R;
 }
 
+namespace {
+
+// The URDF file of robot.urdf ("pa10": the shipped one); its meshes resolve against it.
+std::string urdfFile(const ScenarioSpec& s) {
+  if (s.robot.urdf != "pa10") return s.robot.urdf;
+  try {
+    return (std::filesystem::path(dataDirectory()) / "pa10.urdf").string();
+  } catch (const std::runtime_error& e) {
+    fail(s, "robot.urdf", "got 'pa10': " + std::string(e.what()));
+  }
+}
+
+}  // namespace
+
 RobotModel buildRobotModel(const ScenarioSpec& s) {
   const RobotSpec& r = s.robot;
-  std::string path = r.urdf;
-  if (r.urdf == "pa10") {
-    try {
-      path = (std::filesystem::path(dataDirectory()) / "pa10.urdf").string();
-    } catch (const std::runtime_error& e) {
-      fail(s, "robot.urdf", "got 'pa10': " + std::string(e.what()));
-    }
-  } else {
+  const std::string path = urdfFile(s);
+  if (r.urdf != "pa10") {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) {
       fail(s, "robot.urdf", "got '" + r.urdf + "': URDF file '" + path + "' does not exist");
@@ -270,7 +278,7 @@ BodyModel buildBodyModel(const ScenarioSpec& s, const RobotModel& model) {
   }
   BodyModel body;
   try {
-    body = bodyModel(model, s.robot.body_sphere_spacing, given);
+    body = bodyModel(model, s.robot.body_sphere_spacing, given, MeshSearch{urdfFile(s), s.robot.package_paths});
   } catch (const std::invalid_argument& e) {
     fail(s, "robot.body_spheres", e.what());
   }

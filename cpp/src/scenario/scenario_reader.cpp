@@ -51,7 +51,7 @@ RobotSpec parseRobot(const Context& c, const toml::node* node) {
   const Table t(c, "robot", node,
                 {"urdf", "base_link", "tool_link", "base_position", "base_rpy", "tool_offset", "tip_radius",
                  "position_limits", "velocity_limits", "body_sphere_spacing", "body_spheres",
-                 "allow_missing_collision"});
+                 "allow_missing_collision", "package_paths"});
   const RobotSpec d;
   RobotSpec r;
   if (const toml::node* pl_node = t.find("position_limits")) {
@@ -89,6 +89,17 @@ RobotSpec parseRobot(const Context& c, const toml::node* node) {
   r.body_sphere_spacing = t.num("body_sphere_spacing", Range::Positive, d.body_sphere_spacing);
   r.body_spheres = parseBodySpheres(c, t.find("body_spheres"));
   r.allow_missing_collision = t.boolean("allow_missing_collision", d.allow_missing_collision);
+  if (const toml::node* pp = t.find("package_paths")) {
+    const toml::array* entries = pp->as_array();
+    if (entries == nullptr) {
+      c.fail("robot.package_paths", "got " + scenario_detail::describe(*pp) + " (" + scenario_detail::typeName(*pp) +
+                                        "), expected an array of folder paths");
+    }
+    for (std::size_t i = 0; i < entries->size(); ++i) {
+      r.package_paths.push_back(
+          scenario_detail::string(c, indexed("robot.package_paths", static_cast<int>(i)), *entries->get(i)));
+    }
+  }
   return r;
 }
 
@@ -446,6 +457,11 @@ ScenarioSpec parseScenario(const std::string& text, const std::string& source, c
   s.robot = parseRobot(c, data.get("robot"));
   if (s.robot.urdf != "pa10" && !base_dir.empty() && !fs::path(s.robot.urdf).is_absolute()) {
     s.robot.urdf = fs::weakly_canonical(fs::absolute(fs::path(base_dir) / s.robot.urdf)).string();
+  }
+  for (std::string& p : s.robot.package_paths) {
+    if (!base_dir.empty() && !fs::path(p).is_absolute()) {
+      p = fs::weakly_canonical(fs::absolute(fs::path(base_dir) / p)).string();
+    }
   }
   s.name = data.contains("name") ? scenario_detail::string(c, "name", *data.get("name")) : default_name;
   if (const toml::node* d = data.get("description")) {

@@ -134,7 +134,10 @@ TEST(BodyModel, MeshRobotIsRefusedNamingLinkAndFile) {
   EXPECT_NE(err.find("link 'link4' (" + s.robot.urdf + "): cannot use 7 x mesh 'package://x/y.stl'"), std::string::npos)
       << err;  // seven primitives, one entry
   EXPECT_NE(err.find("link 'link7'"), std::string::npos) << err;
-  EXPECT_NE(err.find(" (mesh collision geometry is not supported yet). Give spheres"), std::string::npos) << err;
+  EXPECT_NE(err.find("cannot use 7 x mesh 'package://x/y.stl': unknown package 'x' in 'package://x/y.stl' (searched "
+                     "robot.package_paths, ROS_PACKAGE_PATH and the folders above the URDF); link 'link5'"),
+            std::string::npos)
+      << err;
   EXPECT_NE(err.find("robot.allow_missing_collision = true"), std::string::npos) << err;
   // Allowed: it builds, with no spheres at all, and says so.
   s.robot.allow_missing_collision = true;

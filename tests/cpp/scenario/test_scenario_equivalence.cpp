@@ -26,7 +26,7 @@ std::string paperWithDefaultsSpelledOut() {
   std::ostringstream s;
   s << in.rdbuf();
   std::string t = s.str();
-  t = insertAfter(t, "[robot]", "body_sphere_spacing = 1\nallow_missing_collision = false\nbody_spheres = []\n");
+  t = insertAfter(t, "[robot]", "body_sphere_spacing = 1\nallow_missing_collision = false\nbody_spheres = []\npackage_paths = []\n");
   t = insertAfter(t, "[surface]", "rotation_rpy = [0, 0, 0]\n");
   t = insertAfter(t, "[task.path]", "steps = 1000\nlaps = 1\nmin_duration = 0\njoint_margin = 0.1\n"
                                     "clearance_margin = 0.02\nreverse = false\n");

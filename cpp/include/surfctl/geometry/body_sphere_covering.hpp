@@ -9,8 +9,11 @@
 //                       radius sqrt(r² + (s/2)²) (each covers its slice of the cylinder);
 //   box (a ≤ b ≤ c)   → the same along the longest edge c, with the cross-section's
 //                       half-diagonal sqrt(a² + b²)/2 in place of r;
-//   mesh              → not covered (mesh support is not built yet); reported in `skipped`
-//                       and, by bodyModel, as an unusable shape of its link;
+//   mesh              → the file found by resolveMeshPath (mesh_path.hpp: package://, relative
+//                       to the URDF, absolute), read with the URDF scale and covered by
+//                       cachedMeshCovering (mesh_sphere_covering.hpp), placed by the origin;
+//                       a mesh that cannot be found or read is reported in `skipped` and, by
+//                       bodyModel, as an unusable shape of its link, with the reason;
 //   a primitive of zero size → not covered, reported the same way.
 // The overshoot of a covering — how far its spheres reach beyond the primitive — is
 // R − min(section half-sizes, s/2) for the spheres of radius R at spacing s (the
@@ -25,14 +28,22 @@
 
 namespace surfctl {
 
-struct BodySphereSet {
-  std::vector<BodySphere> spheres;
-  std::vector<std::string> skipped;  ///< "link/shape-index: reason" for primitives not covered
+/// Where mesh files are found (geometry/mesh_path.hpp).
+struct MeshSearch {
+  std::string urdf_path;                   ///< the URDF file: relative names and the folders above it
+  std::vector<std::string> package_paths;  ///< searched first for package:// names (robot.package_paths)
 };
 
-/// Spheres covering every collision primitive of every link of the chain (base included).
-/// Throws std::invalid_argument when spacing_ratio is not finite or ≤ 0.
-BodySphereSet bodySpheresFromCollisionGeometry(const RobotModel& model, double spacing_ratio = 1.0);
+struct BodySphereSet {
+  std::vector<BodySphere> spheres;
+  std::vector<std::string> skipped;  ///< "link/shape-index: reason" for shapes not covered
+};
+
+/// Spheres covering every collision shape of every link of the chain (base included); mesh
+/// files found through `meshes`. Throws std::invalid_argument when spacing_ratio is not
+/// finite or ≤ 0.
+BodySphereSet bodySpheresFromCollisionGeometry(const RobotModel& model, double spacing_ratio = 1.0,
+                                               const MeshSearch& meshes = {});
 
 /// What the spheres of one link of the chain come from, for the reports of `surfctl check`,
 /// `surfctl model` and summary.json (docs/geometry.md, "The body model").
@@ -43,7 +54,8 @@ struct LinkBodyModel {
   bool has_mass = false;  ///< a URDF <inertial> with mass > 0: a physical body, not a frame
   std::string source = "none";  ///< "collision" (the covering), "explicit" (robot.body_spheres), "none"
   int spheres = 0;
-  /// Farthest reach of the covering beyond its primitives, m; 0 for URDF spheres, NaN for
+  /// Farthest reach of the covering beyond its shapes (for a mesh, the bound of
+  /// mesh_sphere_covering.hpp), m; 0 for URDF spheres, NaN for
   /// explicit spheres (the user's spheres have no primitive to compare with) and none.
   double overshoot = 0.0;
   std::vector<std::string> unusable;  ///< collision shapes that could not be covered, with why
@@ -60,11 +72,12 @@ struct BodyModel {
   std::string missingDescription(const std::string& urdf) const;
 };
 
-/// The body model of a chain: the covering of every link's collision primitives, except the
-/// links named by `explicit_spheres` (validated as by validateBodySpheres), whose spheres
-/// replace the covering. Throws std::invalid_argument on a bad spacing_ratio or sphere.
+/// The body model of a chain: the covering of every link's collision shapes (mesh files found
+/// through `meshes`), except the links named by `explicit_spheres` (validated as by
+/// validateBodySpheres), whose spheres replace the covering. Throws std::invalid_argument on
+/// a bad spacing_ratio or sphere.
 BodyModel bodyModel(const RobotModel& model, double spacing_ratio = 1.0,
-                    const std::vector<BodySphere>& explicit_spheres = {});
+                    const std::vector<BodySphere>& explicit_spheres = {}, const MeshSearch& meshes = {});
 
 /// Check user-given spheres against a model: link index on the chain, finite centre,
 /// finite radius > 0. Throws std::invalid_argument naming the sphere and field.

@@ -41,6 +41,9 @@ struct RobotSpec {
   std::vector<BodySphereSpec> body_spheres;
   /// Run with links whose collision geometry is missing or unusable; the reports say so.
   bool allow_missing_collision = false;
+  /// Folders searched first for package://NAME/... mesh files (geometry/mesh_path.hpp);
+  /// relative entries resolved against the scenario file's folder.
+  std::vector<std::string> package_paths;
 };
 
 struct SurfaceSpec {
