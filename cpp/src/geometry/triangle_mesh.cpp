@@ -15,7 +15,9 @@ namespace {
 // transform (DAE files place sub-meshes by nodes; STL and OBJ have one identity node).
 void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, const Eigen::Vector3d& scale,
              TriangleMesh& out) {
-  const aiMatrix4x4 T = parent * node.mTransformation;
+  // The root's transform is assimp's own up-axis conversion (a Z_UP Collada file turned Y-up):
+  // ROS tools and coal ignore it, and so do we — the mesh stays in the frame its file uses.
+  const aiMatrix4x4 T = &node == scene.mRootNode ? parent : parent * node.mTransformation;
   for (unsigned m = 0; m < node.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
     const int base = static_cast<int>(out.vertices.size());
@@ -44,8 +46,7 @@ TriangleMesh loadTriangleMesh(const std::string& path, const Eigen::Vector3d& sc
   }
   Assimp::Importer importer;
   // Normals dropped so that JoinIdenticalVertices merges by position (an STL repeats each
-  // vertex per face). Collada files say their unit and up axis; assimp applies both to the
-  // root node, which is what ROS tools do with a DAE collision mesh.
+  // vertex per face).
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_DropNormals | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {

@@ -27,7 +27,7 @@ std::string pa10Text() {
   return s.str();
 }
 
-const char* const kMesh = "<geometry><mesh filename=\"package://x/y.stl\"/></geometry>";
+const char* const kMesh = "<geometry><mesh filename=\"package://surfctl_no_such_package/y.stl\"/></geometry>";
 
 /// Writes `text` to a file in the temporary directory and returns its path.
 std::string writeUrdf(const std::string& name, const std::string& text) {
@@ -128,13 +128,13 @@ TEST(BodyModel, MeshRobotIsRefusedNamingLinkAndFile) {
   s.robot.urdf = writeUrdf("mesh_only", meshOnlyPa10());
   const std::string err = buildError(s);
   EXPECT_NE(err.find("robot: the body model has holes: link 'base_link' (" + s.robot.urdf +
-                     "): cannot use mesh 'package://x/y.stl'"),
+                     "): cannot use mesh 'package://surfctl_no_such_package/y.stl'"),
             std::string::npos)
       << err;
-  EXPECT_NE(err.find("link 'link4' (" + s.robot.urdf + "): cannot use 7 x mesh 'package://x/y.stl'"), std::string::npos)
+  EXPECT_NE(err.find("link 'link4' (" + s.robot.urdf + "): cannot use 7 x mesh 'package://surfctl_no_such_package/y.stl'"), std::string::npos)
       << err;  // seven primitives, one entry
   EXPECT_NE(err.find("link 'link7'"), std::string::npos) << err;
-  EXPECT_NE(err.find("cannot use 7 x mesh 'package://x/y.stl': unknown package 'x' in 'package://x/y.stl' (searched "
+  EXPECT_NE(err.find("cannot use 7 x mesh 'package://surfctl_no_such_package/y.stl': unknown package 'surfctl_no_such_package' in 'package://surfctl_no_such_package/y.stl' (searched "
                      "robot.package_paths, ROS_PACKAGE_PATH and the folders above the URDF); link 'link5'"),
             std::string::npos)
       << err;
@@ -151,7 +151,7 @@ TEST(BodyModel, PartlyMeshedLinkIsAHole) {
   s.robot.urdf = writeUrdf("partly_meshed", partlyMeshedPa10());
   const std::string err = buildError(s);
   EXPECT_NE(err.find("link 'link4' (" + s.robot.urdf + "): only part of its collision geometry can be used; "
-                     "cannot use mesh 'package://x/y.stl'"),
+                     "cannot use mesh 'package://surfctl_no_such_package/y.stl'"),
             std::string::npos)
       << err;
   EXPECT_EQ(err.find("link 'link3'"), std::string::npos) << err;  // only the meshed link is named
