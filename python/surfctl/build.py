@@ -18,7 +18,7 @@ from .errors import ScenarioError
 from .models import data_path
 from .spec import FaultSpec, ForceMonitorSpec, ObstacleSpec, Scenario, SensorFaultSpec, SurfaceSpec
 
-__all__ = ["rpy_matrix", "build_model", "build_surface", "build_obstacle", "build_belt", "build_body_model",
+__all__ = ["rpy_matrix", "urdf_file", "build_model", "build_surface", "build_obstacle", "build_belt", "build_body_model",
            "body_model_report", "build_scene",
            "build_params", "build_options", "build_faults", "build_force_monitor", "build_path",
            "build_lifting_options", "NAVIGATION_PARAMETERS", "KINEMATIC_PARAMETERS", "DYNAMIC_PARAMETERS"]
@@ -51,10 +51,15 @@ def _pose(position: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
     return T
 
 
+def urdf_file(s: Scenario) -> str:
+    """The URDF file of robot.urdf ("pa10": the shipped one); its meshes resolve against it."""
+    return str(data_path("pa10.urdf")) if s.robot.urdf == "pa10" else s.robot.urdf
+
+
 def build_model(s: Scenario) -> _core.RobotModel:
     """The RobotModel of the scenario: URDF chain, tool offset, base placement, limit overrides."""
     r = s.robot
-    path = str(data_path("pa10.urdf")) if r.urdf == "pa10" else r.urdf
+    path = urdf_file(s)
     if r.urdf != "pa10" and not Path(path).exists():
         raise FileNotFoundError(f"URDF file {path!r} does not exist")
     try:
@@ -119,7 +124,8 @@ def build_body_model(s: Scenario, model: _core.RobotModel) -> _core.BodyModel:
                                 + ", ".join(names) + ")", s.source)
         given.append(_core.BodySphere(names.index(b.link), b.center, b.radius, f"{b.link}/given/{i}"))
     try:
-        body = _core.body_model(model, s.robot.body_sphere_spacing, given)
+        body = _core.body_model(model, s.robot.body_sphere_spacing, given, urdf_file(s),
+                                list(s.robot.package_paths))
     except ValueError as exc:
         raise ScenarioError("robot.body_spheres", str(exc), s.source) from None
     if not body.complete and not s.robot.allow_missing_collision:

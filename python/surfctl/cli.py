@@ -28,11 +28,11 @@ from ._core import JointType, RobotModel, body_model
 from .build import body_model_report
 from .overrides import assignment_argument
 from .simulation import describe_body_model
-from .models import pa10
+from .models import data_path, pa10
 from .sweep_cli import add_sweep_arguments, sweep_command
 
 
-def _model_summary(model: RobotModel) -> str:
+def _model_summary(model: RobotModel, urdf: str) -> str:
     lower, upper = model.position_limits
     lines = [
         f"robot {model.name!r}: {model.dof} joints, chain {model.base_link} -> {model.tool_link}",
@@ -52,7 +52,7 @@ def _model_summary(model: RobotModel) -> str:
     q0 = np.zeros(model.dof)
     tip = model.forward_kinematics(q0)[:3, 3]
     lines.append(f"tool point at q = 0 (world): {np.array2string(tip, precision=4)}")
-    lines += describe_body_model(body_model_report(body_model(model), allowed=False))
+    lines += describe_body_model(body_model_report(body_model(model, urdf_path=urdf), allowed=False))
     return "\n".join(lines)
 
 
@@ -154,12 +154,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "model":
             if args.robot == ["pa10"]:
-                model = pa10()
+                model, urdf = pa10(), str(data_path("pa10.urdf"))
             elif len(args.robot) == 3:
-                model = RobotModel.from_urdf(*args.robot)
+                model, urdf = RobotModel.from_urdf(*args.robot), args.robot[0]
             else:
                 parser.error("model: give 'pa10' or URDF_PATH BASE_LINK TOOL_LINK")
-            print(_model_summary(model))
+            print(_model_summary(model, urdf))
         elif args.command == "check":
             return _check(args)
         elif args.command == "run":

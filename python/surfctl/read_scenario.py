@@ -45,7 +45,7 @@ def _read_body_spheres(data: Any, source: Optional[str]) -> Tuple[BodySphereSpec
 def _read_robot(data: Any, source: Optional[str]) -> RobotSpec:
     t = Table("robot", data, source, ("urdf", "base_link", "tool_link", "base_position", "base_rpy", "tool_offset",
                                        "tip_radius", "position_limits", "velocity_limits", "body_sphere_spacing",
-                                       "body_spheres", "allow_missing_collision"))
+                                       "body_spheres", "allow_missing_collision", "package_paths"))
     d = RobotSpec()
     lower = upper = None
     if t.has("position_limits"):
@@ -72,7 +72,15 @@ def _read_robot(data: Any, source: Optional[str]) -> RobotSpec:
         body_sphere_spacing=t.get("body_sphere_spacing", positive, d.body_sphere_spacing),
         body_spheres=_read_body_spheres(t.data.get("body_spheres", []), source),
         allow_missing_collision=t.get("allow_missing_collision", boolean, d.allow_missing_collision),
+        package_paths=_read_package_paths(t.data.get("package_paths", []), source),
     )
+
+
+def _read_package_paths(data: Any, source: Optional[str]) -> Tuple[str, ...]:
+    if not isinstance(data, list):
+        raise ScenarioError("robot.package_paths", f"got {_format.value(data)} ({type_name(data)}), expected an "
+                            "array of folder paths", source)
+    return tuple(string(f"robot.package_paths[{i}]", p, source) for i, p in enumerate(data))
 
 
 _SURFACE_KEYS = {
@@ -335,6 +343,9 @@ def read_scenario(data: Dict[str, Any], source: Optional[str] = None, name: str 
     robot = _read_robot(data["robot"], source)
     if robot.urdf != "pa10" and base_dir is not None and not Path(robot.urdf).is_absolute():
         robot = dataclasses.replace(robot, urdf=str((base_dir / robot.urdf).resolve()))
+    if base_dir is not None:
+        robot = dataclasses.replace(robot, package_paths=tuple(p if Path(p).is_absolute() else str((base_dir / p).resolve())
+                                                               for p in robot.package_paths))
     scenario = Scenario(
         name=string("name", data["name"], source) if "name" in data else name,
         description=_description(data.get("description", ""), source),

@@ -50,6 +50,7 @@ class RobotSpec:
     #: spheres that replace the covering of the links they name (and complete links without geometry)
     body_spheres: Tuple[BodySphereSpec, ...] = ()
     allow_missing_collision: bool = False    #: run with holes in the body model; the reports say so
+    package_paths: Tuple[str, ...] = ()      #: folders searched first for package:// meshes (relative to the scenario file)
 
 
 @dataclass(frozen=True)

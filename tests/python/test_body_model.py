@@ -17,7 +17,7 @@ from surfctl.loading import scenario_from_dict
 from surfctl.simulation import Simulation
 from surfctl.summary import BODY_MODEL_NA, format_summary, summarize
 
-MESH = '<geometry><mesh filename="package://x/y.stl"/></geometry>'
+MESH = '<geometry><mesh filename="package://surfctl_no_such_package/y.stl"/></geometry>'
 PA10 = surfctl.data_path("pa10.urdf").read_text(encoding="utf-8")
 _COLLISION_GEOMETRY = re.compile(r"(<collision[^>]*>(?:(?!</collision>).)*?)<geometry>.*?</geometry>", re.S)
 
@@ -76,10 +76,10 @@ def test_a_mesh_robot_is_refused_by_link_and_file(paper_dict, tmp_path):
     err = error(paper_dict, urdf)
     assert err.field == "robot"
     message = str(err)
-    assert f"link 'base_link' ({urdf}): cannot use mesh 'package://x/y.stl'" in message
-    assert f"link 'link4' ({urdf}): cannot use 7 x mesh 'package://x/y.stl';" in message  # counted, not repeated
-    assert message.count("not supported yet") == 1
-    assert "(mesh collision geometry is not supported yet). Give spheres" in message
+    assert f"link 'base_link' ({urdf}): cannot use mesh 'package://surfctl_no_such_package/y.stl'" in message
+    assert f"link 'link4' ({urdf}): cannot use 7 x mesh 'package://surfctl_no_such_package/y.stl': " in message  # counted, not repeated
+    assert ("cannot use 7 x mesh 'package://surfctl_no_such_package/y.stl': unknown package 'surfctl_no_such_package' in 'package://surfctl_no_such_package/y.stl' (searched "
+            "robot.package_paths, ROS_PACKAGE_PATH and the folders above the URDF); link 'link5'") in message
     assert "link 'link7'" in message and "[[robot.body_spheres]]" in message
     assert "robot.allow_missing_collision = true" in message
 
