@@ -30,11 +30,11 @@ from ._core import JointType, RobotModel, body_model
 from .build import body_model_report
 from .overrides import assignment_argument
 from .simulation import describe_body_model
-from .models import pa10
+from .models import data_path, pa10
 from .sweep_cli import add_sweep_arguments, sweep_command
 
 
-def _model_summary(model: RobotModel) -> str:
+def _model_summary(model: RobotModel, urdf: str) -> str:
     lower, upper = model.position_limits
     lines = [
         f"robot {model.name!r}: {model.dof} joints, chain {model.base_link} -> {model.tool_link}",
@@ -54,7 +54,7 @@ def _model_summary(model: RobotModel) -> str:
     q0 = np.zeros(model.dof)
     tip = model.forward_kinematics(q0)[:3, 3]
     lines.append(f"tool point at q = 0 (world): {np.array2string(tip, precision=4)}")
-    lines += describe_body_model(body_model_report(body_model(model), allowed=False))
+    lines += describe_body_model(body_model_report(body_model(model, urdf_path=urdf), allowed=False))
     return "\n".join(lines)
 
 
@@ -135,10 +135,10 @@ def _run(args) -> int:
 
 # ---------------------------------------------------------------- the replay (surfctl/replay.py)
 def _write_run_replay(path: Path, log, sim) -> None:
-    from .build import urdf_path
+    from .build import urdf_file
     from .replay import write_replay
 
-    write_replay(path, log, sim.model, sim.scene, sim.belt, urdf_path=urdf_path(sim.scenario))
+    write_replay(path, log, sim.model, sim.scene, sim.belt, urdf_path=urdf_file(sim.scenario))
     print(f"replay: {path} (open it in a browser; add #t=SECONDS to open it paused at that time)")
 
 
@@ -185,12 +185,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "model":
             if args.robot == ["pa10"]:
-                model = pa10()
+                model, urdf = pa10(), str(data_path("pa10.urdf"))
             elif len(args.robot) == 3:
-                model = RobotModel.from_urdf(*args.robot)
+                model, urdf = RobotModel.from_urdf(*args.robot), args.robot[0]
             else:
                 parser.error("model: give 'pa10' or URDF_PATH BASE_LINK TOOL_LINK")
-            print(_model_summary(model))
+            print(_model_summary(model, urdf))
         elif args.command == "check":
             return _check(args)
         elif args.command == "run":

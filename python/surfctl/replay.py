@@ -19,7 +19,7 @@ from typing import Any, Dict, Optional, Union
 import numpy as np
 
 from . import _core
-from .build import build_belt, build_body_model, build_model, build_scene, build_surface, urdf_path
+from .build import build_belt, build_body_model, build_model, build_scene, build_surface, urdf_file
 from .enums import TaskPhase, phase_name
 from .errors import ScenarioError
 from .log import Log
@@ -173,7 +173,7 @@ def write_replay_from_log(log_path: Union[str, Path], out: Union[str, Path],
     model = build_model(s)
     surface = build_surface(s.surface)
     scene = build_scene(s, model, surface, build_body_model(s, model))
-    return write_replay(out, log, model, scene, build_belt(s, surface), urdf_path=urdf_path(s), rate_hz=rate_hz)
+    return write_replay(out, log, model, scene, build_belt(s, surface), urdf_path=urdf_file(s), rate_hz=rate_hz)
 
 
 def read_replay_data(html: str) -> Dict[str, Any]:
