@@ -17,6 +17,7 @@
 #include "bindings.hpp"
 #include "struct_helpers.hpp"
 #include "surfctl/control/dynamic_controller.hpp"
+#include "surfctl/control/force_adaptation.hpp"
 #include "surfctl/reference/joint_trajectory.hpp"
 #include "surfctl/control/kinematic_controller.hpp"
 #include "surfctl/control/surface_task_controller.hpp"
@@ -58,6 +59,28 @@ void bind_control(py::module_& m) {
                          {"k1", "destination_regularization", "belt_entry_fraction", "navigation"});
       });
 
+  py::class_<ForceAdaptationParams> force_params(m, "ForceAdaptationParams",
+                                                "The outer force loop's parameters (docs/force.md); keyword-constructible.");
+  force_params
+      .def(py::init([](const py::kwargs& kw) { return kwConstruct<ForceAdaptationParams>(kw); }))
+      .def_readwrite("enabled", &ForceAdaptationParams::enabled)
+      .def_readwrite("desired_force", &ForceAdaptationParams::desired_force, "F_d, N")
+      .def_readwrite("stiffness", &ForceAdaptationParams::stiffness, "K_e the controller was told, N/m")
+      .def_readwrite("bandwidth", &ForceAdaptationParams::bandwidth, "omega_f, rad/s")
+      .def_readwrite("max_depth_rate", &ForceAdaptationParams::max_depth_rate, "m/s")
+      .def_readwrite("depth_margin", &ForceAdaptationParams::depth_margin)
+      .def_readwrite("forgetting_time", &ForceAdaptationParams::forgetting_time, "s")
+      .def_readwrite("outlier_gate", &ForceAdaptationParams::outlier_gate, "N")
+      .def_readwrite("outlier_periods", &ForceAdaptationParams::outlier_periods)
+      .def_readwrite("stiffness_ratio_max", &ForceAdaptationParams::stiffness_ratio_max)
+      .def("validate", &ForceAdaptationParams::validate)
+      .def("copy", [](const ForceAdaptationParams& p) { return ForceAdaptationParams(p); })
+      .def("__repr__", [](const py::object& self) {
+        return fieldRepr(self, "ForceAdaptationParams",
+                         {"enabled", "desired_force", "stiffness", "bandwidth", "max_depth_rate", "depth_margin",
+                          "forgetting_time", "outlier_gate", "outlier_periods", "stiffness_ratio_max"});
+      });
+
   py::class_<DynamicControllerParams> dyn_params(m, "DynamicControllerParams",
                                                  "Proposition 2 parameters; keyword-constructible.");
   dyn_params
@@ -72,12 +95,13 @@ void bind_control(py::module_& m) {
       .def_readwrite("rate_guard", &DynamicControllerParams::rate_guard)
       .def_readwrite("rate_guard_margin", &DynamicControllerParams::rate_guard_margin)
       .def_readwrite("period", &DynamicControllerParams::period, "s")
+      .def_readwrite("force_adaptation", &DynamicControllerParams::force_adaptation)
       .def("validate", &DynamicControllerParams::validate)
       .def("copy", [](const DynamicControllerParams& p) { return DynamicControllerParams(p); })
       .def("__repr__", [](const py::object& self) {
         return fieldRepr(self, "DynamicControllerParams",
                          {"pi2", "cross_gain", "cross_term", "cross_epsilon", "fd_step", "compensate_contact",
-                          "rate_guard", "rate_guard_margin", "period", "kinematic"});
+                          "rate_guard", "rate_guard_margin", "period", "force_adaptation", "kinematic"});
       });
 
   // ------------------------------------------------------------------ kinematic controller

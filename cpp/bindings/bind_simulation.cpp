@@ -285,6 +285,7 @@ void bind_simulation(py::module_& m) {
             out["stabilize_final_position_error"] = s.stabilize_final_position_error;
             out["stabilize_force_mean"] = s.stabilize_force_mean;
             out["stabilize_force_error_rms"] = s.stabilize_force_error_rms;
+            out["force_settling_time"] = s.force_settling_time;
             out["track_error_initial"] = s.track_error_initial;
             out["track_error_max_second_half"] = s.track_error_max_second_half;
             out["track_force_mean"] = s.track_force_mean;

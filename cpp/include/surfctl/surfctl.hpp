@@ -33,6 +33,7 @@
 #include "surfctl/reference/surface_path.hpp"
 
 // control
+#include "surfctl/control/force_adaptation.hpp"
 #include "surfctl/control/dynamic_controller.hpp"
 #include "surfctl/control/kinematic_controller.hpp"
 #include "surfctl/control/surface_task_controller.hpp"

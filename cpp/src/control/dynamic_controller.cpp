@@ -9,6 +9,7 @@ namespace surfctl {
 
 void DynamicControllerParams::validate() const {
   kinematic.validate();
+  force_adaptation.validate();
   auto positive = [](const char* field, double v) {
     if (!std::isfinite(v) || v <= 0.0) {
       throw std::invalid_argument(std::string("DynamicControllerParams: ") + field + " = " + formatNumber(v) +

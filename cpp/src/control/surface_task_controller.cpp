@@ -60,9 +60,12 @@ SurfaceTaskController::SurfaceTaskController(std::shared_ptr<const RobotModel> m
       belt_(belt),
       task_(task),
       dyn_(model_, scene, belt, params),
-      modes_(belt.delta(), params.kinematic.belt_entry_fraction) {
+      modes_(belt.delta(), params.kinematic.belt_entry_fraction),
+      force_(params.force_adaptation, belt.epsD(), belt.delta(), belt.minRadiusOfCurvature(), params.period) {
   task_.validate(model_->dof());
   const int n = model_->dof();
+  J6_.setZero(6, n);
+  Jv_.setZero(3, n);
   diag_.q_d = task_.q_target;
   diag_.qd_d.setZero(n);
   diag_.qdd_d.setZero(n);
@@ -108,6 +111,11 @@ void SurfaceTaskController::reset(double t0) {
   diag_.mode = NavigationMode::A;
   diag_.approach_timed_out = false;
   phase_start_ = t0;
+  if (force_.enabled()) {
+    force_.reset();
+    belt_.setEpsD(force_.nominalDepth());
+    dyn_.kinematic().navigation().setBeltDepth(force_.nominalDepth());
+  }
 }
 
 Eigen::Vector3d SurfaceTaskController::targetOnPath(double u) const {
@@ -213,6 +221,7 @@ const TaskDiagnostics& SurfaceTaskController::step(double t, const Eigen::Ref<co
     return diag_;
   }
   if (q.allFinite()) advance(t, q);
+  if (force_.enabled() && q.allFinite()) adaptForce(q, force);
   const DynamicDiagnostics& dd = dyn_.step(diag_.mode, q, qd, diag_.q_d, diag_.qd_d, diag_.qdd_d, force, tau);
   diag_.status = dd.status;
   return diag_;

@@ -1,6 +1,7 @@
 #include "surfctl/geometry/belt_zone.hpp"
 #include "surfctl/model/format.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -31,13 +32,21 @@ BeltZone::BeltZone(const Surface& surface, double delta, double eps_d, double ti
                                 ", so that the inner offset g1 stays regular");
   }
   surface_ = surface.clone();
+  rho_m_ = rho_m;
+}
+
+bool BeltZone::setEpsD(double eps_d) noexcept {
+  if (!(std::isfinite(eps_d) && eps_d >= 0.0 && eps_d + delta_ < rho_m_)) return false;
+  eps_d_ = eps_d;
+  return true;
 }
 
 BeltZone::BeltZone(const BeltZone& other)
     : surface_(other.surface_->clone()),
       delta_(other.delta_),
       eps_d_(other.eps_d_),
-      tip_radius_(other.tip_radius_) {}
+      tip_radius_(other.tip_radius_),
+      rho_m_(other.rho_m_) {}
 
 BeltZone& BeltZone::operator=(const BeltZone& other) {
   if (this != &other) {
@@ -45,6 +54,7 @@ BeltZone& BeltZone::operator=(const BeltZone& other) {
     delta_ = other.delta_;
     eps_d_ = other.eps_d_;
     tip_radius_ = other.tip_radius_;
+    rho_m_ = other.rho_m_;
   }
   return *this;
 }

@@ -337,6 +337,11 @@ DynamicControllerParams buildControllerParams(const ScenarioSpec& s) {
   set(p.rate_guard, c.rate_guard);
   set(p.rate_guard_margin, c.rate_guard_margin);
   p.period = s.plant.period;
+  if (c.force_adaptation) {
+    p.force_adaptation.enabled = true;
+    p.force_adaptation.desired_force = s.task.desired_force;
+    p.force_adaptation.stiffness = s.surface.stiffness;
+  }
   try {
     p.validate();
   } catch (const std::invalid_argument& e) {

@@ -271,7 +271,7 @@ ControllerSpec parseController(const Context& c, const toml::node* node) {
                 {"type", "nav_form", "cross_term", "belt_entry_fraction", "workspace_margin", "k1", "eps_D", "kappa",
                  "obstacle_influence", "joint_limit_influence", "manipulability_range", "pi2", "cross_epsilon",
                  "fd_step", "w_h", "manipulability_floor", "cross_gain", "rate_guard_margin", "log_reshape",
-                 "singularity_avoidance", "compensate_contact", "rate_guard"});
+                 "singularity_avoidance", "compensate_contact", "rate_guard", "force_adaptation"});
   ControllerSpec s;
   s.type = t.choice("type", "dynamic", {"dynamic", "kinematic"});
   s.nav_form = t.choice("nav_form", "rk", {"rk", "paper"});
@@ -293,6 +293,11 @@ ControllerSpec parseController(const Context& c, const toml::node* node) {
   s.singularity_avoidance = t.booleanOpt("singularity_avoidance");
   s.compensate_contact = t.booleanOpt("compensate_contact");
   s.rate_guard = t.booleanOpt("rate_guard");
+  s.force_adaptation = t.booleanOpt("force_adaptation").value_or(false);
+  if (s.force_adaptation && s.type != "dynamic") {
+    c.fail("controller.force_adaptation", "got true with controller.type = \"" + s.type +
+                                              "\", expected controller.type = \"dynamic\" (the loop reads the force sensor)");
+  }
   s.belt_entry_fraction = t.numOpt("belt_entry_fraction", Range::Any);
   if (s.belt_entry_fraction && !(*s.belt_entry_fraction > 0.5 && *s.belt_entry_fraction < 1.0)) {
     c.fail("controller.belt_entry_fraction", "got " + formatNumber(*s.belt_entry_fraction) +

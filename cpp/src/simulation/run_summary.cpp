@@ -11,6 +11,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kStabilizeForceWindow = 1.0;  // s: the last second of Stabilize
+constexpr double kSettlingBand = 0.05;          // the force settling time's band, a fraction of F_d
 
 /// A phase counts as complete when a later phase was logged after its last row.
 bool phaseCompleted(const SimulationLog& log, TaskPhase phase, int& first, int& last) {
@@ -70,6 +71,7 @@ RunSummary summarizeRun(const Simulation& sim, double desired_force, bool body_m
   s.contact_step = sim.contactStep();
 
   s.stabilize_final_position_error = s.stabilize_force_mean = s.stabilize_force_error_rms = kNaN;
+  s.force_settling_time = kNaN;
   int first = -1, last = -1;
   if (phaseCompleted(log, TaskPhase::Stabilize, first, last)) {
     s.stabilize_final_position_error = (log.tool.col(last) - log.target.col(last)).norm();
@@ -84,6 +86,15 @@ RunSummary summarizeRun(const Simulation& sim, double desired_force, bool body_m
     }
     s.stabilize_force_mean = sum / count;
     s.stabilize_force_error_rms = std::sqrt(sq / count);
+    int settled = -1;  // the first row of the final run of rows inside the band
+    for (int k = first; k <= last; ++k) {
+      if (log.phase[k] != static_cast<int>(TaskPhase::Stabilize)) continue;
+      const bool inside = std::abs(log.normal_force[k] - desired_force) <= kSettlingBand * desired_force;
+      settled = !inside ? -1 : settled < 0 ? k : settled;
+    }
+    if (s.contact_step >= 0 && settled >= 0) {
+      s.force_settling_time = std::max(0.0, log.time[settled] - s.contact_step * period);
+    }
   }
 
   s.track_error_initial = s.track_error_max_second_half = s.track_force_mean = s.track_force_error_rms = kNaN;

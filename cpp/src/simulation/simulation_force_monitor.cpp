@@ -13,9 +13,13 @@ void Simulation::monitorForce(const TaskDiagnostics& diag, const Eigen::Vector3d
     force_error_ = 0.0;
     return;
   }
-  // The prediction uses only what the controller knows: its surface, its K_e, the measured q.
+  // The prediction uses only what the controller knows: its surface, its K_e (or, with the
+  // force loop on, its estimate of the surface's answer), the measured q.
   const BeltState bs = controller_->belt().state(measured_tool_point);
-  const double predicted = bs.penetration > 0.0 ? options_.ode.stiffness * bs.penetration : 0.0;
+  const ForceAdaptation& fa = controller_->forceAdaptation();
+  const double predicted = fa.enabled() ? fa.predictedForce(bs.penetration)
+                           : bs.penetration > 0.0 ? options_.ode.stiffness * bs.penetration
+                                                  : 0.0;
   const double sensed = -force_.dot(bs.projection.normal);
   force_error_ = sensed - predicted;
   const double T = options_.ode.period;

@@ -48,6 +48,9 @@ void Simulation::logRow(const Period& p) {
     log_.normal_force[k] = normal_force_;
     log_.penetration[k] = penetration_;
     log_.force_model_error[k] = force_error_;
+    const ForceAdaptation& fa = controller_->forceAdaptation();
+    log_.eps_d[k] = fa.enabled() ? fa.state().eps_d : controller_->belt().epsD();
+    log_.stiffness_estimate[k] = fa.enabled() ? fa.state().stiffness : options_.ode.stiffness;
     log_.h[k] = d.h;
     log_.phi[k] = nav.phi;
     log_.V[k] = nav.V;

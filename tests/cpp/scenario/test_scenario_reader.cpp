@@ -197,6 +197,27 @@ TEST(ScenarioReader, ConsistencyAndExclusiveFields) {
             std::string::npos);
 }
 
+TEST(ScenarioReader, ForceAdaptationKeyNeedsTheDynamicController) {
+  EXPECT_FALSE(paperScenarioSpec().controller.force_adaptation);
+  EXPECT_FALSE(buildControllerParams(paperScenarioSpec()).force_adaptation.enabled);
+  const ScenarioSpec on =
+      parseScenario(paperWith("cross_term = \"standard\"", "cross_term = \"standard\"\nforce_adaptation = true"),
+                    "variant.toml");
+  const ForceAdaptationParams p = buildControllerParams(on).force_adaptation;
+  EXPECT_TRUE(p.enabled);
+  EXPECT_EQ(p.desired_force, on.task.desired_force);
+  EXPECT_EQ(p.stiffness, on.surface.stiffness);
+  std::string text = paperWith("type = \"dynamic\"", "type = \"kinematic\"\nforce_adaptation = true");
+  text.replace(text.find("type = \"ode\""), 12, "type = \"kinematic\"");
+  std::string field;
+  EXPECT_NE(parseError(text, &field).find("controller.force_adaptation: got true with controller.type = "
+                                          "\"kinematic\", expected controller.type = \"dynamic\" (the loop reads "
+                                          "the force sensor)"),
+            std::string::npos)
+      << parseError(text);
+  EXPECT_EQ(field, "controller.force_adaptation");
+}
+
 TEST(ScenarioReader, FilesAndNames) {
   EXPECT_EQ(readScenario("paper").source, paperScenarioSpec().source);
   EXPECT_EQ(parseError(paperText()), "");

@@ -20,6 +20,7 @@
 // returns the safe torque τ = G(q) − M(q) π2 q̇ (gravity held, motion braked).
 #include <Eigen/Core>
 
+#include "surfctl/control/force_adaptation.hpp"
 #include "surfctl/control/kinematic_controller.hpp"
 
 namespace surfctl {
@@ -47,6 +48,8 @@ struct DynamicControllerParams {
   /// 1 % held there with 0.5 % to spare; 2 % is the default.
   double rate_guard_margin = 0.02;
   double period = 0.0025;          ///< T, s (the control period the guard looks ahead)
+  /// The outer force loop of SurfaceTaskController (docs/force.md); off by default.
+  ForceAdaptationParams force_adaptation;
   void validate() const;
 };
 

@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "surfctl/control/dynamic_controller.hpp"
+#include "surfctl/control/force_adaptation.hpp"
 #include "surfctl/reference/joint_trajectory.hpp"
 #include "surfctl/reference/surface_path.hpp"
 
@@ -73,7 +74,8 @@ class SurfaceTaskController {
   /// std::logic_error if the shared model was changed after construction.
   void reset(double t0 = 0.0);
 
-  /// Torque-controlled robot: τ for the measured state and force (world, N).
+  /// Torque-controlled robot: τ for the measured state and force (world, N). With
+  /// params.force_adaptation enabled, the outer force loop runs here (docs/force.md).
   const TaskDiagnostics& step(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                               const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Vector3d& force,
                               Eigen::Ref<Eigen::VectorXd> tau);
@@ -92,9 +94,13 @@ class SurfaceTaskController {
   int dof() const { return model_->dof(); }
   int switchesToB() const { return modes_.switchesToB(); }
   int switchesToA() const { return modes_.switchesToA(); }
+  /// The outer force loop (disabled unless params.force_adaptation.enabled).
+  const ForceAdaptation& forceAdaptation() const { return force_; }
 
  private:
   void advance(double t, const Eigen::Ref<const Eigen::VectorXd>& q);
+  // surface_task_force_loop.cpp: adapt the depth, then move the reference to it.
+  void adaptForce(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& force);
 
   std::shared_ptr<const RobotModel> model_;
   RobotData data_;  // for the tip's belt level
@@ -102,6 +108,9 @@ class SurfaceTaskController {
   TaskPlan task_;
   DynamicController dyn_;
   ModeSwitch modes_;
+  ForceAdaptation force_;
+  Eigen::MatrixXd J6_;                           // the force loop's tool Jacobian
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jv_;  // its linear rows
   TaskDiagnostics diag_;
   double phase_start_ = 0.0;
   bool path_closed_ = false;  // the path ends where it starts (joint space): laps repeat it

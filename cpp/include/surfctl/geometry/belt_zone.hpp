@@ -60,6 +60,12 @@ class BeltZone {
   double delta() const { return delta_; }
   double epsD() const { return eps_d_; }
   double tipRadius() const { return tip_radius_; }
+  /// ρ_m of the surface (the bound of the validity checks).
+  double minRadiusOfCurvature() const { return rho_m_; }
+  /// Move the zone to a new desired depth (the outer force loop, control/force_adaptation.hpp).
+  /// Returns false and changes nothing unless eps_d is finite, ≥ 0 and eps_d + δ < ρ_m.
+  /// Allocation-free, no throw.
+  bool setEpsD(double eps_d) noexcept;
 
   /// h(p) and ∇h(p) for the tip centre p. Throw std::invalid_argument naming "p" if p is
   /// not finite.
@@ -83,7 +89,7 @@ class BeltZone {
 
  private:
   std::unique_ptr<Surface> surface_;
-  double delta_, eps_d_, tip_radius_;
+  double delta_, eps_d_, tip_radius_, rho_m_ = 0.0;
 };
 
 }  // namespace surfctl

@@ -110,6 +110,8 @@ class NavigationFunction {
   const RobotModel& model() const { return *model_; }
   const std::shared_ptr<const RobotModel>& sharedModel() const { return model_; }
   const std::optional<BeltZone>& belt() const { return belt_; }
+  /// BeltZone::setEpsD on this function's belt (false without one). Allocation-free.
+  bool setBeltDepth(double eps_d) noexcept { return belt_ && belt_->setEpsD(eps_d); }
   int dof() const { return model_->dof(); }
   /// The squashed obstacle factor s_d(c_k) of clearance pair k at the last evaluation.
   double obstacleFactor(int k) const { return obstacle_factor_[k]; }

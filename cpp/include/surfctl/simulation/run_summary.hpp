@@ -47,6 +47,9 @@ struct RunSummary {
   double stabilize_final_position_error = 0.0;
   double stabilize_force_mean = 0.0;     ///< over the last second of Stabilize
   double stabilize_force_error_rms = 0.0;
+  /// s from the first contact until |F − F_d| ≤ 5 % F_d holds for the rest of Stabilize;
+  /// NaN without contact, before Stabilize completed, or if the force ends outside the band.
+  double force_settling_time = 0.0;
   double track_error_initial = 0.0;
   double track_error_max_second_half = 0.0;
   double track_force_mean = 0.0;

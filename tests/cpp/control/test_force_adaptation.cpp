@@ -1,0 +1,158 @@
+// The outer force loop (control/force_adaptation.hpp, docs/force.md) against a contact whose
+// answer is known exactly: f = K (ε⊥ + o), the inner loop a first-order lag. Whole runs on
+// the ODE plant: tests/cpp/simulation/test_force_adaptation_run.cpp and
+// tests/python/test_force_adaptation.py.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "alloc_counter.hpp"
+#include "surfctl/control/force_adaptation.hpp"
+
+namespace surfctl {
+namespace {
+
+constexpr double kT = 0.0025, kDelta = 0.03, kRho = 0.3;
+
+ForceAdaptationParams enabledParams(double F_d = 2.0, double K = 100.0) {
+  ForceAdaptationParams p;
+  p.enabled = true;
+  p.desired_force = F_d;
+  p.stiffness = K;
+  return p;
+}
+
+// The contact the loop acts on: the inner loop takes the tool to the commanded depth with a
+// 50 ms lag (k1 = 20 1/s), the surface answers K_true (ε⊥ + o) when pressed.
+struct LaggedContact {
+  double K_true, offset, depth = -0.02;  // the tool starts 2 cm above the surface
+  double force() const { return std::max(K_true * (depth + offset), 0.0); }
+  void follow(double eps_d) { depth += kT / 0.05 * (eps_d - depth); }
+};
+
+double settle(ForceAdaptation& fa, LaggedContact& c, double seconds, double noise_std = 0.0) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (int k = 0; k < static_cast<int>(seconds / kT); ++k) {
+    c.follow(fa.state().eps_d);
+    fa.update(c.depth, c.force() + noise_std * gauss(rng), true);
+  }
+  return c.force();
+}
+
+TEST(ForceAdaptation, DrivesTheForceToFdWhateverTheStiffnessAndOffset) {
+  struct Case {
+    double K_scale, offset;
+  };
+  for (const Case& cs : {Case{5.0, 0.0}, Case{0.2, 0.0}, Case{1.0, 0.0088}, Case{1.0, -0.0088}, Case{5.0, 0.002}}) {
+    ForceAdaptation fa(enabledParams(), 0.02, kDelta, kRho, kT);
+    LaggedContact c{100.0 * cs.K_scale, cs.offset};
+    const double f = settle(fa, c, 4.0);
+    EXPECT_NEAR(f, 2.0, 0.02) << "K x" << cs.K_scale << ", offset " << cs.offset;
+    EXPECT_NEAR(fa.state().eps_d, 2.0 / c.K_true - cs.offset, 2e-4);
+    EXPECT_FALSE(fa.state().saturated);
+  }
+}
+
+TEST(ForceAdaptation, EstimatesTheStiffnessFromTheLanding) {
+  ForceAdaptation fa(enabledParams(), 0.02, kDelta, kRho, kT);
+  LaggedContact c{500.0, 0.0};
+  settle(fa, c, 4.0);
+  EXPECT_NEAR(fa.state().stiffness, 500.0, 25.0);
+  EXPECT_NEAR(fa.predictedForce(c.depth), c.force(), 0.02);
+  // The told K_e (100 N/m) is left far behind: the estimate is what the monitor predicts with.
+  EXPECT_GT(std::abs(fa.predictedForce(c.depth) - 100.0 * c.depth), 1.0);
+}
+
+TEST(ForceAdaptation, AveragesSensorNoise) {
+  ForceAdaptation fa(enabledParams(), 0.02, kDelta, kRho, kT);
+  LaggedContact c{20.0, 0.0};
+  const double f = settle(fa, c, 5.0, 0.1);
+  EXPECT_NEAR(f, 2.0, 0.05);
+}
+
+TEST(ForceAdaptation, FreezesOnDropoutAndHoldsBackSpikes) {
+  ForceAdaptation fa(enabledParams(), 0.02, kDelta, kRho, kT);
+  LaggedContact c{500.0, 0.0};
+  settle(fa, c, 2.0);
+  const ForceAdaptationState before = fa.state();
+  // A dropped-out sensor (exact zero): nothing moves, for as long as it lasts.
+  for (int k = 0; k < 100; ++k) EXPECT_FALSE(fa.update(c.depth, 0.0, false).sample_used);
+  EXPECT_EQ(fa.state().eps_d, before.eps_d);
+  EXPECT_EQ(fa.state().stiffness, before.stiffness);
+  // A one-period spike of +10 N is held back ...
+  EXPECT_FALSE(fa.update(c.depth, c.force() + 10.0, true).sample_used);
+  EXPECT_EQ(fa.state().eps_d, before.eps_d);
+  EXPECT_TRUE(fa.update(c.depth, c.force(), true).sample_used);
+  // ... a change that persists beyond outlier_periods is real and taken.
+  const int periods = fa.params().outlier_periods;
+  for (int k = 0; k < periods; ++k) EXPECT_FALSE(fa.update(c.depth, c.force() + 5.0, true).sample_used);
+  EXPECT_TRUE(fa.update(c.depth, c.force() + 5.0, true).sample_used);
+  EXPECT_LT(fa.state().eps_d, before.eps_d);
+  // Non-finite input freezes it too.
+  const double eps = fa.state().eps_d;
+  EXPECT_FALSE(fa.update(std::nan(""), 2.0, true).sample_used);
+  EXPECT_FALSE(fa.update(c.depth, std::nan(""), true).sample_used);
+  EXPECT_EQ(fa.state().eps_d, eps);
+}
+
+TEST(ForceAdaptation, StaysInsideTheBeltZoneConditionsAndTheRateBound) {
+  ForceAdaptationParams p = enabledParams();
+  ForceAdaptation fa(p, 0.02, kDelta, kRho, kT);
+  EXPECT_DOUBLE_EQ(fa.maxDepth(), p.depth_margin * kRho - kDelta);
+  // A surface that cannot give F_d within the belt zone's depth: ε_d stops at the bound.
+  LaggedContact soft{2.0, 0.0};
+  double previous = fa.state().eps_d;
+  for (int k = 0; k < 4000; ++k) {
+    soft.follow(fa.state().eps_d);
+    const double eps = fa.update(soft.depth, soft.force(), true).eps_d;
+    EXPECT_LE(std::abs(eps - previous), p.max_depth_rate * kT + 1e-15);
+    EXPECT_LE(eps + kDelta, p.depth_margin * kRho + 1e-15);
+    previous = eps;
+  }
+  EXPECT_TRUE(fa.state().saturated);
+  EXPECT_DOUBLE_EQ(fa.state().eps_d, fa.maxDepth());
+  // One far too stiff: ε_d stays ≥ 0.
+  ForceAdaptation stiff(p, 0.02, kDelta, kRho, kT);
+  for (int k = 0; k < 4000; ++k) stiff.update(0.02, 2000.0 + 0.001 * k, true);
+  EXPECT_GE(stiff.state().eps_d, 0.0);
+}
+
+TEST(ForceAdaptation, DisabledDoesNothingAndBadParametersNameTheField) {
+  ForceAdaptation off(ForceAdaptationParams{}, 0.02, kDelta, kRho, kT);
+  EXPECT_FALSE(off.update(0.02, 10.0, true).sample_used);
+  EXPECT_EQ(off.state().eps_d, 0.02);
+  const auto message = [](ForceAdaptationParams p, double eps0 = 0.02) -> std::string {
+    try {
+      ForceAdaptation fa(p, eps0, kDelta, kRho, kT);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  ForceAdaptationParams p = enabledParams();
+  p.bandwidth = -1.0;
+  EXPECT_NE(message(p).find("bandwidth = -1"), std::string::npos) << message(p);
+  p = enabledParams();
+  p.depth_margin = 1.0;
+  EXPECT_NE(message(p).find("depth_margin = 1"), std::string::npos) << message(p);
+  p = enabledParams();
+  p.desired_force = std::nan("");
+  EXPECT_NE(message(p).find("desired_force"), std::string::npos) << message(p);
+  EXPECT_NE(message(enabledParams(), 0.3).find("no room to adapt"), std::string::npos);
+}
+
+TEST(ForceAdaptation, UpdateAllocatesNothing) {
+  if (!test::AllocationCounter::available()) GTEST_SKIP();
+  ForceAdaptation fa(enabledParams(), 0.02, kDelta, kRho, kT);
+  LaggedContact c{500.0, 0.0};
+  test::AllocationCounter counter;
+  settle(fa, c, 1.0);
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+}  // namespace
+}  // namespace surfctl
