@@ -20,6 +20,12 @@ constexpr double kContactFraction = 0.1;
 // With no force at all, the depth still grows once the tool has reached this fraction of
 // it by the model (a surface further away than believed).
 constexpr double kReachedFraction = 0.8;
+// K and b are told apart only by samples at different depths: the full update waits until
+// the depth has moved this far from the last one (m). In between, while the tool holds its
+// depth, only the intercept follows the force (time constant kInterceptTime, s), so that a
+// held depth cannot drag K̂ along the direction the data do not see.
+constexpr double kExcitationStep = 2e-4;
+constexpr double kInterceptTime = 0.1;
 
 void requireFinitePositive(const char* field, double v) {
   if (!std::isfinite(v) || v <= 0.0) {
@@ -73,7 +79,8 @@ ForceAdaptation::ForceAdaptation(const ForceAdaptationParams& params, double eps
 void ForceAdaptation::reset() {
   theta_ << params_.stiffness * eps_d0_, 0.0;
   P_ = kInitialCovariance * Eigen::Matrix2d::Identity();
-  have_sample_ = false;
+  have_sample_ = have_excitation_ = false;
+  last_excited_ = 0.0;
   outlier_count_ = 0;
   state_ = ForceAdaptationState{};
   state_.eps_d = eps_d0_;
@@ -82,6 +89,13 @@ void ForceAdaptation::reset() {
 
 void ForceAdaptation::estimate(double penetration, double force) {
   const Eigen::Vector2d phi(penetration / eps_d0_, 1.0);
+  if (have_excitation_ && std::abs(penetration - last_excited_) < kExcitationStep) {
+    theta_[1] += std::min(period_ / kInterceptTime, 1.0) * (force - phi.dot(theta_));
+    state_.offset = theta_[1];
+    return;
+  }
+  have_excitation_ = true;
+  last_excited_ = penetration;
   const Eigen::Vector2d Pphi = P_ * phi;
   const double denom = lambda_ + phi.dot(Pphi);
   const Eigen::Vector2d gain = Pphi / denom;

@@ -5,7 +5,8 @@
 // desired depth ε_d (the level the belt zone and γ_B are centred on) from the sensed
 // normal force f, and estimates the surface's answer f ≈ K̂ ε⊥ + b̂ (ε⊥ the penetration by
 // the controller's own surface; b̂ = K o for a surface moved by o along its normal) by
-// recursive least squares with exponential forgetting:
+// recursive least squares with exponential forgetting (a full update each time the depth
+// has moved by 0.2 mm; in between only b̂ follows the force):
 //
 //   ε̇_d = clamp(ω_f (F_d − f) / K̂, ±max_depth_rate),   ε_d ∈ [0, ε_max],
 //   ε_max = depth_margin · ρ_m − δ            (so ε_d + δ < ρ_m always holds)
@@ -81,6 +82,8 @@ class ForceAdaptation {
   Eigen::Vector2d theta_ = Eigen::Vector2d::Zero();
   Eigen::Matrix2d P_ = Eigen::Matrix2d::Identity();
   bool have_sample_ = false;
+  bool have_excitation_ = false;  // a full RLS update happened, at depth last_excited_
+  double last_excited_ = 0.0;
   int outlier_count_ = 0;
   ForceAdaptationState state_;
 };
