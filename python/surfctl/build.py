@@ -171,6 +171,10 @@ def build_params(s: Scenario) -> _core.DynamicControllerParams:
     p.cross_term = _core.CrossTerm.PAPER if c.cross_term == "paper" else _core.CrossTerm.STANDARD
     _set_given(p, c, DYNAMIC_PARAMETERS)
     p.period = s.plant.period
+    if c.force_adaptation:
+        fa = p.force_adaptation
+        fa.enabled, fa.desired_force, fa.stiffness = True, s.task.desired_force, s.surface.stiffness
+        p.force_adaptation = fa
     try:
         p.validate()
     except ValueError as exc:

@@ -229,7 +229,7 @@ _CONTROLLER_GAIN_MAX = {"k1": 1000.0, "pi2": 1000.0, "kappa": 20.0}
 
 
 def _read_controller(data: Any, source: Optional[str]) -> ControllerSpec:
-    keys = (("type", "nav_form", "cross_term", "belt_entry_fraction", "workspace_margin")
+    keys = (("type", "nav_form", "cross_term", "belt_entry_fraction", "workspace_margin", "force_adaptation")
             + _CONTROLLER_FLOATS_POSITIVE + _CONTROLLER_FLOATS_NONNEG + _CONTROLLER_BOOLS)
     t = Table("controller", data, source, keys)
     kw: Dict[str, Any] = {}
@@ -242,6 +242,10 @@ def _read_controller(data: Any, source: Optional[str]) -> ControllerSpec:
         kw[k] = t.get(k, non_negative)
     for k in _CONTROLLER_BOOLS:
         kw[k] = t.get(k, boolean)
+    kw["force_adaptation"] = t.get("force_adaptation", boolean, False)
+    if kw["force_adaptation"] and kw["type"] != "dynamic":
+        raise ScenarioError("controller.force_adaptation", f'got true with controller.type = "{kw["type"]}", expected '
+                            'controller.type = "dynamic" (the loop reads the force sensor)', source)
     kw["belt_entry_fraction"] = t.get("belt_entry_fraction", number)
     check_interval("controller.belt_entry_fraction", kw["belt_entry_fraction"], source, lambda v: 0.5 < v < 1.0,
                    "in (0.5, 1)")

@@ -7,6 +7,10 @@ supervisors reported (force-monitor events, velocity-limit events, the stop reas
 
     python -m surfctl.robustness --out results/robustness      # every case, table + figures
     python -m surfctl.robustness --case stiffness_x5           # one case
+    python -m surfctl.robustness --surfaces --out results/force  # the force loop on four surfaces
+
+Every case runs twice, with the paper's fixed depth and with the outer force loop
+(``controller.force_adaptation``, docs/force.md); the table and the figure show both.
 
 The times below are for the paper scenario (first contact ~2.4 s, tracking 6.4–17.5 s).
 """
@@ -58,9 +62,36 @@ CASES: Dict[str, tuple] = {
 }
 
 
+#: The cases of the force loop's acceptance (issue 16): the stiffness and position faults.
+FORCE_CASES = ("stiffness_x5", "stiffness_x0.2", "surface_in_1cm", "surface_out_1cm")
+
+
 def with_faults(scenario: Scenario, faults: FaultSpec) -> Scenario:
     """The scenario with its [faults] replaced."""
     return dataclasses.replace(scenario, faults=faults)
+
+
+def with_force_adaptation(scenario: Scenario, on: bool = True) -> Scenario:
+    """The scenario with controller.force_adaptation set."""
+    return dataclasses.replace(scenario, controller=dataclasses.replace(scenario.controller, force_adaptation=on))
+
+
+def _with_surface(scenario: Scenario, **fields) -> Scenario:
+    return dataclasses.replace(scenario, surface=dataclasses.replace(scenario.surface, **fields))
+
+
+#: The surfaces of the force loop's acceptance, each made from the paper scenario: the
+#: paper's ellipsoid; a sphere and a cylinder wall (axis z) of radius 0.3 m about the same
+#: centre, the tool well inside the cylinder's length; and the ellipsoid 5x stiffer with
+#: F_d = 5 N (K_e 500 N/m: eps_d = 1 cm).
+SURFACES: Dict[str, Any] = {
+    "ellipsoid": lambda s: s,
+    "sphere": lambda s: _with_surface(s, type="sphere", center=(0.0, 0.0, 0.0), radius=0.3),
+    "cylinder": lambda s: _with_surface(s, type="cylinder", position=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0),
+                                        radius=0.3, half_length=0.5),
+    "stiff": lambda s: dataclasses.replace(_with_surface(s, stiffness=500.0),
+                                           task=dataclasses.replace(s.task, desired_force=5.0)),
+}
 
 
 def _track_force_error_max(log, desired: float) -> Optional[float]:
@@ -100,6 +131,11 @@ def run_case(name: str, scenario: Optional[Scenario] = None, faults: Optional[Fa
         "track_force_mean": summ["track_force_mean"],
         "track_force_error_max": _track_force_error_max(log, base.task.desired_force),
         "max_abs_force_model_error": float(np.max(np.abs(log.force_model_error))) if len(log) else 0.0,
+        "force_settling_time": summ["force_settling_time"],
+        "passed": summ["passed"],
+        "failed_claims": [c["name"] for c in summ["claims"] if c["status"] == "fail"],
+        "final_eps_d": float(log.eps_d[-1]) if len(log) else None,
+        "final_stiffness_estimate": float(log.stiffness_estimate[-1]) if len(log) else None,
         "sim_time": float(log.time[-1]) if len(log) else 0.0,
         "wall_time": wall,
     }
@@ -127,58 +163,93 @@ HEADERS = ("max q̇/u", "min clearance (m)", "collisions", "stabilize F (N)", "t
            "track error (m)", "force_mismatch", "velocity_limit events", "stopped")
 
 
-def markdown_table(results: List[Dict[str, Any]]) -> str:
-    lines = ["| case | " + " | ".join(HEADERS) + " |", "|---" * (len(HEADERS) + 1) + "|"]
-    for r in results:
-        lines.append(f"| {r['case']} | " + " | ".join(_cell(r[c]) for c in COLUMNS) + " |")
+ADAPTIVE_COLUMNS = ("stabilize_force_mean", "track_force_mean", "force_settling_time", "max_joint_velocity_ratio",
+                    "min_clearance", "force_mismatch_events", "passed")
+ADAPTIVE_HEADERS = ("adaptive: stabilize F (N)", "track F (N)", "settling (s)", "max q̇/u", "min clearance (m)",
+                    "force_mismatch", "all claims")
+
+
+def markdown_table(results: List[Dict[str, Any]], adaptive: Optional[List[Dict[str, Any]]] = None) -> str:
+    """The fixed-depth figures of each case, and with `adaptive` (the same cases with the force
+    loop on, in the same order) the loop's figures beside them."""
+    headers = HEADERS + (ADAPTIVE_HEADERS if adaptive else ())
+    lines = ["| case | " + " | ".join(headers) + " |", "|---" * (len(headers) + 1) + "|"]
+    for i, r in enumerate(results):
+        cells = [_cell(r[c]) for c in COLUMNS]
+        if adaptive:
+            cells += [_cell(adaptive[i][c]) for c in ADAPTIVE_COLUMNS]
+        lines.append(f"| {r['case']} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
-def _figure(results: List[Dict[str, Any]], out: Path, desired: float) -> None:
+def _figure(results: List[Dict[str, Any]], adaptive: List[Dict[str, Any]], out: Path, desired: float) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(3, 1, figsize=(10, 10), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(10, 12), sharex=True)
     colors = plt.cm.tab20(np.linspace(0.0, 1.0, 20))
     for i, r in enumerate(results):
         log = r["log"]
         c = colors[(2 * i) % 20 if i < 10 else (2 * i + 1) % 20]
         axes[0].plot(log.time, log.normal_force, lw=0.8, color=c, label=r["case"])
+        if adaptive:
+            axes[1].plot(adaptive[i]["log"].time, adaptive[i]["log"].normal_force, lw=0.8, color=c)
         err = np.linalg.norm(log.tool - log.target, axis=1)
-        axes[1].semilogy(log.time, np.maximum(err, 1e-9), lw=0.8, color=c)
-        axes[2].plot(log.time, log.max_velocity_ratio, lw=0.8, color=c)
-    axes[0].axhline(desired, color="k", ls=":", lw=0.8)
-    axes[0].set_ylabel("normal force (N)")
-    axes[0].set_ylim(-0.5, 12)
-    axes[1].set_ylabel("|tool − target| (m)")
-    axes[2].axhline(1.0, color="r", ls=":", lw=0.8)
-    axes[2].set_ylabel("max |q̇_i|/u_max,i")
-    axes[2].set_xlabel("t (s)")
+        axes[2].semilogy(log.time, np.maximum(err, 1e-9), lw=0.8, color=c)
+        axes[3].plot(log.time, log.max_velocity_ratio, lw=0.8, color=c)
+    for ax, title in ((axes[0], "fixed depth (the paper's law)"), (axes[1], "force_adaptation = true")):
+        ax.axhline(desired, color="k", ls=":", lw=0.8)
+        ax.set_ylabel("normal force (N)")
+        ax.set_ylim(-0.5, 12)
+        ax.set_title(title, fontsize=9)
+    axes[2].set_ylabel("|tool − target| (m), fixed")
+    axes[3].axhline(1.0, color="r", ls=":", lw=0.8)
+    axes[3].set_ylabel("max |q̇_i|/u_max,i, fixed")
+    axes[3].set_xlabel("t (s)")
     axes[0].legend(ncol=4, fontsize=7)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
 
 
+def run_pair(name: str, scenario: Scenario, faults: FaultSpec) -> tuple:
+    """One case with the fixed depth and with the force loop: (fixed, adaptive)."""
+    return (run_case(name, with_force_adaptation(scenario, False), faults),
+            run_case(name, with_force_adaptation(scenario, True), faults))
+
+
+def _write(out: Path, fixed: List[Dict[str, Any]], adaptive: List[Dict[str, Any]], desired: float) -> str:
+    table = markdown_table(fixed, adaptive)
+    (out / "table.md").write_text(table + "\n")
+    def bare(r):
+        return {k: v for k, v in r.items() if k != "log"}
+    rows = [{"fixed": bare(f), "adaptive": bare(a)} for f, a in zip(fixed, adaptive)]
+    (out / "results.json").write_text(json.dumps(rows, indent=1))
+    _figure(fixed, adaptive, out / "robustness.png", desired)
+    return table
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m surfctl.robustness", description=__doc__.split("\n\n")[0])
     ap.add_argument("--case", action="append", choices=sorted(CASES), help="run only these cases")
+    ap.add_argument("--surfaces", action="store_true",
+                    help="the force loop's acceptance: FORCE_CASES on every surface of SURFACES")
     ap.add_argument("--out", type=Path, default=Path("results/robustness"))
     args = ap.parse_args(argv)
-    names = args.case or list(CASES)
     args.out.mkdir(parents=True, exist_ok=True)
-    results = []
-    for name in names:
-        r = run_case(name)
-        results.append(r)
-        print(f"{name:16s} " + "  ".join(f"{c}={_cell(r[c])}" for c in COLUMNS), flush=True)
-    table = markdown_table(results)
-    (args.out / "table.md").write_text(table + "\n")
-    (args.out / "results.json").write_text(json.dumps([{k: v for k, v in r.items() if k != "log"} for r in results],
-                                                       indent=1))
-    _figure(results, args.out / "robustness.png", load_scenario("paper").task.desired_force)
-    print(table)
+    paper = load_scenario("paper")
+    runs = ([(f"{surface}/{name}", make(paper), CASES[name][1]) for surface, make in SURFACES.items()
+             for name in (args.case or FORCE_CASES)] if args.surfaces
+            else [(name, paper, CASES[name][1]) for name in (args.case or list(CASES))])
+    fixed, adaptive = [], []
+    for label, scenario, faults in runs:
+        f, a = run_pair(label, scenario, faults)
+        fixed.append(f)
+        adaptive.append(a)
+        print(f"{label:26s} " + "  ".join(f"{c}={_cell(f[c])}" for c in COLUMNS[3:5]) + "  adaptive: " +
+              "  ".join(f"{c}={_cell(a[c])}" for c in ADAPTIVE_COLUMNS), flush=True)
+    print(_write(args.out, fixed, adaptive, paper.task.desired_force))
     return 0
 
 

@@ -5,7 +5,7 @@
 
 Keys (exactly): max_joint_velocity_ratio, min_joint_limit_margin, min_obstacle_clearance,
 min_region_clearance, collisions, contact_step, stabilize_final_position_error,
-stabilize_force_mean, stabilize_force_error_rms, track_error_initial,
+stabilize_force_mean, stabilize_force_error_rms, force_settling_time, track_error_initial,
 track_error_max_second_half, track_force_mean, track_force_error_rms, track_path_coverage, sim_time, wall_time,
 realtime_factor, controller_step_us_median, passed, claims, body_model_complete, body_model.
 
@@ -48,8 +48,8 @@ CLAIM_STATUSES = ("pass", "fail", "n/a")
 SUMMARY_KEYS = (
     "max_joint_velocity_ratio", "min_joint_limit_margin", "min_obstacle_clearance", "min_region_clearance",
     "collisions", "contact_step", "stabilize_final_position_error", "stabilize_force_mean",
-    "stabilize_force_error_rms", "track_error_initial", "track_error_max_second_half", "track_force_mean",
-    "track_force_error_rms", "track_path_coverage", "sim_time", "wall_time", "realtime_factor",
+    "stabilize_force_error_rms", "force_settling_time", "track_error_initial", "track_error_max_second_half",
+    "track_force_mean", "track_force_error_rms", "track_path_coverage", "sim_time", "wall_time", "realtime_factor",
     "controller_step_us_median", "passed", "claims", "body_model_complete", "body_model",
 )
 #: The claims that the robot's geometry decides: meaningless for links without spheres.
@@ -61,6 +61,8 @@ BODY_MODEL_NA = "not checked: body model incomplete"
 _SELF_CONTACT = PlantEventType.LINK_LINK_COLLISION
 #: The window of the stabilization force statistics: its last second.
 STABILIZE_FORCE_WINDOW = 1.0
+#: The band of the force settling time, a fraction of F_d.
+SETTLING_BAND = 0.05
 
 
 def _f(x) -> Optional[float]:
@@ -127,6 +129,11 @@ def summarize(log, scenario: Scenario) -> Dict[str, Any]:
         f = normal_force[window]
         out["stabilize_force_mean"] = _f(np.mean(f))
         out["stabilize_force_error_rms"] = _f(np.sqrt(np.mean((f - F_d) ** 2)))
+        # From the first contact until the force stays within 5 % of F_d for the rest of Stabilize.
+        outside = np.flatnonzero(np.abs(normal_force[idx] - F_d) > SETTLING_BAND * F_d)
+        settled = 0 if outside.size == 0 else outside[-1] + 1
+        if out["contact_step"] is not None and settled < idx.size:
+            out["force_settling_time"] = _f(max(0.0, t[idx[settled]] - out["contact_step"] * period))
 
     # ---- coverage: over every Track row, finished or not
     track_rows = np.flatnonzero(phase == TaskPhase.TRACK)
@@ -221,7 +228,8 @@ def format_summary(summary: Dict[str, Any]) -> str:
     if body is not None and body.get("warning"):
         lines.append("WARNING: " + body["warning"] + "; the run cannot pass")
     lines.append("")
-    units = {"stabilize_force_error_rms": "N", "track_error_initial": "m", "track_force_error_rms": "N",
+    units = {"stabilize_force_error_rms": "N", "force_settling_time": "s", "track_error_initial": "m",
+             "track_force_error_rms": "N",
              "track_path_coverage": "", "sim_time": "s", "wall_time": "s", "realtime_factor": "x",
              "controller_step_us_median": "us"}
     for key, unit in units.items():

@@ -8,7 +8,8 @@ import surfctl
 
 FIGURES = (
     "max_joint_velocity_ratio", "min_joint_limit_margin", "min_obstacle_clearance", "min_region_clearance",
-    "stabilize_final_position_error", "stabilize_force_mean", "stabilize_force_error_rms", "track_error_initial",
+    "stabilize_final_position_error", "stabilize_force_mean", "stabilize_force_error_rms", "force_settling_time",
+    "track_error_initial",
     "track_error_max_second_half", "track_force_mean", "track_force_error_rms", "track_path_coverage", "sim_time",
 )
 

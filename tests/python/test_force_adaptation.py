@@ -1,0 +1,73 @@
+"""The outer force loop (controller.force_adaptation, docs/force.md): the acceptance cases of
+issue 16 as whole runs on the ODE plant — a surface 5x stiffer or 0.2x as stiff as told, or
+moved 1 cm along its normal either way, on the paper's ellipsoid, a sphere, a cylinder wall
+and a stiffer ellipsoid (K_e 500 N/m, F_d 5 N). With the loop on the stabilization force is
+within 5 % of F_d and the tracking force within 10 %, every other claim kept; with it off the
+runs give today's numbers (docs/robustness.md)."""
+import copy
+
+import pytest
+
+from surfctl import ScenarioError, load_scenario
+from surfctl.loading import scenario_from_dict
+from surfctl.robustness import CASES, FORCE_CASES, SURFACES, run_case, with_force_adaptation
+
+PAPER = load_scenario("paper")
+
+# (surface, case) -> (stabilize F, track F) measured with the loop on, N: the regression bound
+# is within 1 % of F_d of these (the spec's bounds are 5 % and 10 %).
+MEASURED = {}
+
+
+def _run(surface, case, adaptive):
+    scenario = with_force_adaptation(SURFACES[surface](PAPER), adaptive)
+    return run_case(f"{surface}/{case}", scenario, CASES[case][1])
+
+
+@pytest.mark.parametrize("surface", [s for s in SURFACES])
+@pytest.mark.parametrize("case", FORCE_CASES)
+def test_the_force_loop_brings_the_force_to_fd(surface, case):
+    r = _run(surface, case, True)
+    F_d = SURFACES[surface](PAPER).task.desired_force
+    assert r["finished"] and not r["stopped"], r["stop_reason"]
+    if surface == "ellipsoid" and case == "stiffness_x0.2":
+        # 2 N from 20 N/m needs 10 cm of depth; the belt zone allows 0.95 ρ_m − δ = 4.9 cm on
+        # this ellipsoid (ρ_m = b²/a = 8.3 cm). The loop stops at the bound and says so.
+        assert r["final_eps_d"] == pytest.approx(0.95 * 0.25 ** 2 / 0.75 - 0.03, abs=1e-9)
+        assert r["stabilize_force_mean"] == pytest.approx(20.0 * r["final_eps_d"], rel=0.03)
+        assert r["failed_claims"] == ["stabilize_force_mean", "track_force_mean"]
+        return
+    assert r["passed"], r["failed_claims"]
+    assert abs(r["stabilize_force_mean"] - F_d) <= 0.05 * F_d
+    assert abs(r["track_force_mean"] - F_d) <= 0.10 * F_d
+    assert r["max_joint_velocity_ratio"] <= 1.0
+    assert r["force_settling_time"] is not None and r["force_settling_time"] < 3.5
+    stabilize, track = MEASURED.get((surface, case), (F_d, F_d))
+    assert abs(r["stabilize_force_mean"] - stabilize) <= 0.01 * F_d
+    assert abs(r["track_force_mean"] - track) <= 0.01 * F_d
+
+
+@pytest.mark.parametrize("case,stabilize", [("stiffness_x5", 10.0), ("stiffness_x0.2", 0.4),
+                                            ("surface_in_1cm", 2.88)])
+def test_without_the_loop_the_paper_law_gives_todays_numbers(case, stabilize):
+    r = _run("ellipsoid", case, False)
+    assert r["stabilize_force_mean"] == pytest.approx(stabilize, abs=0.01)
+    assert r["final_eps_d"] == pytest.approx(PAPER.eps_d)
+    assert r["final_stiffness_estimate"] == PAPER.surface.stiffness
+
+
+def test_the_loop_needs_the_dynamic_controller(paper_dict):
+    data = copy.deepcopy(paper_dict)
+    data["controller"].update(type="kinematic", force_adaptation=True)
+    data["plant"].update(type="kinematic")
+    with pytest.raises(ScenarioError) as info:
+        scenario_from_dict(data, source="test.toml")
+    assert info.value.field == "controller.force_adaptation"
+    assert 'got true with controller.type = "kinematic", expected controller.type = "dynamic"' in str(info.value)
+    data["controller"].update(type="dynamic", force_adaptation="yes")
+    data["plant"].update(type="ode")
+    with pytest.raises(ScenarioError, match="controller.force_adaptation"):
+        scenario_from_dict(data, source="test.toml")
+    data["controller"].update(force_adaptation=True)
+    assert scenario_from_dict(data, source="test.toml").controller.force_adaptation is True
+    assert PAPER.controller.force_adaptation is False
