@@ -81,14 +81,17 @@ def _with_surface(scenario: Scenario, **fields) -> Scenario:
 
 
 #: The surfaces of the force loop's acceptance, each made from the paper scenario: the
-#: paper's ellipsoid; a sphere and a cylinder wall (axis z) of radius 0.3 m about the same
-#: centre, the tool well inside the cylinder's length; and the ellipsoid 5x stiffer with
-#: F_d = 5 N (K_e 500 N/m: eps_d = 1 cm).
+#: paper's ellipsoid; a sphere and a cylinder wall (axis z) of radius 0.3 m placed so that the
+#: paper's target is 2-3 cm off them (it is projected onto the surface), without the paper's
+#: regions (they are placed for the ellipsoid), the tool well inside the cylinder's length;
+#: and the ellipsoid with K_e = 500 N/m, F_d = 5 N (eps_d = 1 cm).
 SURFACES: Dict[str, Any] = {
     "ellipsoid": lambda s: s,
-    "sphere": lambda s: _with_surface(s, type="sphere", center=(0.0, 0.0, 0.0), radius=0.3),
-    "cylinder": lambda s: _with_surface(s, type="cylinder", position=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0),
-                                        radius=0.3, half_length=0.5),
+    "sphere": lambda s: dataclasses.replace(
+        _with_surface(s, type="sphere", center=(0.25, 0.05, 0.05), radius=0.3), regions=()),
+    "cylinder": lambda s: dataclasses.replace(
+        _with_surface(s, type="cylinder", position=(0.25, 0.05, 0.1), rpy=(0.0, 0.0, 0.0), radius=0.3,
+                      half_length=0.3), regions=()),
     "stiff": lambda s: dataclasses.replace(_with_surface(s, stiffness=500.0),
                                            task=dataclasses.replace(s.task, desired_force=5.0)),
 }
