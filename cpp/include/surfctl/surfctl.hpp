@@ -39,6 +39,7 @@
 
 // control
 #include "surfctl/control/contact_speed_bound.hpp"
+#include "surfctl/control/force_adaptation.hpp"
 #include "surfctl/control/dynamic_controller.hpp"
 #include "surfctl/control/kinematic_controller.hpp"
 #include "surfctl/control/surface_task_controller.hpp"

@@ -39,13 +39,21 @@ BeltZone::BeltZone(const Surface& surface, double delta, double eps_d, double ti
                                 surface.typeName() + "'s solid, so the belt never reaches the solid's far side");
   }
   surface_ = surface.clone();
+  rho_m_ = rho_m;
+}
+
+bool BeltZone::setEpsD(double eps_d) noexcept {
+  if (!(std::isfinite(eps_d) && eps_d >= 0.0 && eps_d + delta_ < rho_m_)) return false;
+  eps_d_ = eps_d;
+  return true;
 }
 
 BeltZone::BeltZone(const BeltZone& other)
     : surface_(other.surface_->clone()),
       delta_(other.delta_),
       eps_d_(other.eps_d_),
-      tip_radius_(other.tip_radius_) {}
+      tip_radius_(other.tip_radius_),
+      rho_m_(other.rho_m_) {}
 
 BeltZone& BeltZone::operator=(const BeltZone& other) {
   if (this != &other) {
@@ -53,6 +61,7 @@ BeltZone& BeltZone::operator=(const BeltZone& other) {
     delta_ = other.delta_;
     eps_d_ = other.eps_d_;
     tip_radius_ = other.tip_radius_;
+    rho_m_ = other.rho_m_;
   }
   return *this;
 }

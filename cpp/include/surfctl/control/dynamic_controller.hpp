@@ -21,6 +21,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "surfctl/control/force_adaptation.hpp"
 #include "surfctl/control/kinematic_controller.hpp"
 
 namespace surfctl {
@@ -57,6 +58,8 @@ struct DynamicControllerParams {
   double contact_stiffness = 0.0;
   double contact_damping = 0.0;
   double contact_braking = 2.0;    ///< a_b (m/s², > 0): the deceleration of the approach profile
+  /// The outer force loop of SurfaceTaskController (docs/force.md); off by default.
+  ForceAdaptationParams force_adaptation;
   void validate() const;
 };
 
