@@ -112,6 +112,10 @@ std::vector<Face> solidCylinderFaces(double r, double L) {
       {[=](double a, double b) { return at(r, a, lerp(-L, L, b)); }, true},
       {[=](double a, double b) { return cap(a, b, L); }},
       {[=](double a, double b) { return cap(a, b, -L); }},
+      // The caps once more in polar form: the square's clamped rim is flat for the local
+      // search, the polar form is not; each face gives an upper bound, the minimum is kept.
+      {[=](double a, double b) { return at(lerp(0.0, r, b), a, L); }, true},
+      {[=](double a, double b) { return at(lerp(0.0, r, b), a, -L); }, true},
   };
 }
 
@@ -149,7 +153,9 @@ void checkAgainstOracle(const OpenSurfaceCase& c) {
     worst = std::max(worst, err);
     ASSERT_LE(err, 1e-9) << c.label << " local " << q_used.transpose() << ": sigma " << pr.signed_distance
                          << ", brute force " << ref;
-    if (ref > 1e-9) ASSERT_EQ(pr.signed_distance < 0.0, c.inside(q_used)) << c.label << " sign at " << q_used.transpose();
+    if (ref > 1e-9) {
+      ASSERT_EQ(pr.signed_distance < 0.0, c.inside(q_used)) << c.label << " sign at " << q_used.transpose();
+    }
     ASSERT_NEAR((pr.point - p).norm(), std::abs(pr.signed_distance), 1e-12) << c.label;
     ASSERT_LE(bruteDistance(c.solid, c.pose.inverse() * pr.point), 1e-9) << c.label << ": point off the solid";
     ASSERT_NEAR(pr.gradient.norm(), 1.0, 1e-12) << c.label;

@@ -34,7 +34,8 @@ ScenarioSpec wallSpec() {
 
 void expectError(const ScenarioSpec& s, const std::string& field, const std::string& fragment) {
   const std::string msg = test::buildError(s);
-  EXPECT_EQ(msg.rfind(field + ":", 0), 0u) << msg;
+  // The message is "<scenario file>: <field>: ..." (the source comes first).
+  EXPECT_NE(msg.find(": " + field + ": "), std::string::npos) << msg;
   EXPECT_NE(msg.find(fragment), std::string::npos) << msg;
 }
 
