@@ -18,6 +18,7 @@ import coal
 
 import surfctl
 from surfctl.build import rpy_matrix
+from surfctl.errors import ScenarioError
 from surfctl.loading import scenario_from_dict
 from surfctl.simulation import Simulation
 from surfctl.summary import summarize
@@ -69,13 +70,22 @@ def elbow_obstacle(name):
     out = p - base
     out[2] = 0.0
     out = out / np.linalg.norm(out) if np.linalg.norm(out) > 1e-6 else np.array([1.0, 0.0, 0.0])
-    side = np.cross([0.0, 0.0, 1.0], out)
     gap = posture_gap(name, sim, sim.q_target)
-    lo, hi = 0.0, 0.5
-    for _ in range(20):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if gap(p + mid * side) < GAP else (lo, mid)
-    return p + hi * side
+    # Either side of the elbow; the first whose obstacle the scenario accepts (the start
+    # posture, chosen by its own IK, may sweep through one side).
+    refusals = []
+    for side in (np.cross([0.0, 0.0, 1.0], out), np.cross(out, [0.0, 0.0, 1.0])):
+        lo, hi = 0.0, 0.5
+        for _ in range(20):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if gap(p + mid * side) < GAP else (lo, mid)
+        try:
+            Simulation(scenario_from_dict(scenario_dict(name, p + hi * side), source=f"{name}.toml"))
+        except ScenarioError as exc:
+            refusals.append(str(exc))
+            continue
+        return p + hi * side
+    raise AssertionError(f"{name}: no side of the elbow takes an obstacle: {refusals}")
 
 
 def posture_gap(name, sim, q):
