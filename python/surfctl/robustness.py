@@ -91,7 +91,11 @@ SURFACES: Dict[str, Any] = {
         _with_surface(s, type="sphere", center=(0.25, 0.05, 0.05), radius=0.3), regions=()),
     "cylinder": lambda s: dataclasses.replace(
         _with_surface(s, type="cylinder", position=(0.25, 0.05, 0.1), rpy=(0.0, 0.0, 0.0), radius=0.3,
-                      half_length=0.3), regions=()),
+                      half_length=0.3), regions=(),
+        # the paper's loop is placed in the ellipsoid's (s1, s2); on the wall the same ellipse
+        # starts at the target, as its +s1 vertex
+        task=dataclasses.replace(s.task, path=dataclasses.replace(s.task.path, start_at_target=True,
+                                                                   start_angle=0.0))),
     "stiff": lambda s: dataclasses.replace(_with_surface(s, stiffness=500.0),
                                            task=dataclasses.replace(s.task, desired_force=5.0)),
 }

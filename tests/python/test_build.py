@@ -8,6 +8,7 @@ from surfctl.spec import ControllerSpec
 
 PAPER = surfctl.load_scenario("paper")
 _CHOICES = {"type", "nav_form", "cross_term"}  # mapped to enums, not copied
+_STRUCTS = {"force_adaptation"}  # switches a parameter struct of its own on (build_params)
 
 
 def test_every_controller_field_maps_to_an_existing_cpp_parameter():
@@ -15,7 +16,7 @@ def test_every_controller_field_maps_to_an_existing_cpp_parameter():
               (build.KINEMATIC_PARAMETERS, _core.KinematicControllerParams()),
               (build.DYNAMIC_PARAMETERS, _core.DynamicControllerParams()))
     mapped = [name for fields, _ in tables for name in fields]
-    assert sorted(mapped) == sorted(f.name for f in dataclasses.fields(ControllerSpec) if f.name not in _CHOICES)
+    assert sorted(mapped) == sorted(f.name for f in dataclasses.fields(ControllerSpec) if f.name not in _CHOICES | _STRUCTS)
     for fields, params in tables:
         for attribute in fields.values():
             assert hasattr(params, attribute), attribute
