@@ -62,13 +62,14 @@ def runs(paper_dict):
     return run
 
 
-# Known failure outside this work (issue 14, part 2: the joint-rate limit at the physics rate):
-# during the approach — mode A, far from the surface (h = 0.41 m), no contact — joint j1
-# reaches 1.0092 u_max at t = 1.305 s (step 522), measured with the 400 Hz rate guard of
-# today; everything else of the run holds (force error 1.0e-5 N, stabilization 9.8e-7 m,
-# tracking 1.0e-5 m). strict: it must start passing once the rate guard is fixed.
+# Known failure (issue 14, part 2, still open): during the approach — mode A, no contact —
+# the set of saturated joints toggles and the commanded rate of j1 jumps within two periods
+# (0.98 -> 0.24 -> 1.0027 u_max at t = 1.17 s, measured at the physics rate after the
+# contact-speed bound landed); the plant's small departure from the computed-torque model
+# then overshoots the limit. Everything else of the run holds. strict: it must start
+# passing once the rate guard bounds the per-period rate change.
 KNOWN_FAILURES = {
-    "ellipsoid-paper-raster": "approach (mode A, no contact) takes j1 to 1.0092 u_max at t = 1.305 s: rate guard",
+    "ellipsoid-paper-raster": "approach (mode A, no contact): j1 1.0027 u_max at t = 1.17 s as the saturated set toggles",
 }
 
 
