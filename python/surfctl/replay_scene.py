@@ -148,6 +148,7 @@ def _link_geometry(model: _core.RobotModel, link: str, urdf_path: Optional[str],
             except (ValueError, OSError) as exc:
                 notes.append(f"link {link!r}: {exc}; drawn by its body spheres")
                 continue
+            vertices = vertices * np.asarray(shape["size"], dtype=float)  # a mesh's size is the URDF's scale
             entry.update(type="mesh", positions=_rounded(vertices), indices=faces.ravel().tolist())
         shapes.append(entry)
     return shapes

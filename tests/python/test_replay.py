@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import surfctl
-from surfctl import replay
+from surfctl import replay, replay_scene
 from surfctl.cli import main
 from surfctl.enums import TaskPhase
 from surfctl.replay_scene import read_mesh_file, resolve_mesh_path, surface_mesh
@@ -136,6 +136,30 @@ def test_mesh_files_are_read(tmp_path):
     assert resolve_mesh_path("package://robot_description/meshes/l.stl", urdf) == pkg / "meshes" / "l.stl"
     assert resolve_mesh_path("../meshes/l.stl", urdf) == pkg / "urdf" / ".." / "meshes" / "l.stl"
     assert resolve_mesh_path("package://other/l.stl", urdf) is None
+
+
+SCALED_MESH_URDF = """<robot name="scaled">
+  <link name="base"/>
+  <link name="arm">
+    <inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><mesh filename="a.stl" scale="2 3 0.5"/></geometry></collision>
+  </link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+</robot>"""
+
+
+def test_a_mesh_is_drawn_with_its_urdf_scale(tmp_path):
+    tri = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 1]], dtype="<f4")
+    binary = bytearray(80) + np.uint32(1).tobytes() + np.zeros(3, "<f4").tobytes() + tri.tobytes() + bytes(2)
+    (tmp_path / "a.stl").write_bytes(bytes(binary))
+    urdf = tmp_path / "r.urdf"
+    urdf.write_text(SCALED_MESH_URDF)
+    model = surfctl._core.RobotModel.from_urdf(str(urdf), "base", "arm")
+    notes = []
+    (shape,) = replay_scene._link_geometry(model, "arm", str(urdf), notes)
+    assert notes == []
+    np.testing.assert_allclose(np.reshape(shape["positions"], (-1, 3)), tri * np.array([2.0, 3.0, 0.5]), atol=1e-6)
 
 
 def resource_urls(html: str):

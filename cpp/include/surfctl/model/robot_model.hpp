@@ -49,7 +49,8 @@ struct CollisionShape {
   Type type = Type::Sphere;
   Eigen::Isometry3d link_T_shape = Eigen::Isometry3d::Identity();  ///< shape pose in its link frame
   /// Sphere: (radius, 0, 0). Box: full edge lengths (x, y, z). Cylinder: (radius, length, 0),
-  /// axis along the shape frame's z. Mesh: unused (meshes are reported, not used).
+  /// axis along the shape frame's z. Mesh: the URDF's scale (x, y, z); the mesh file is read
+  /// and covered by the geometry layer (mesh_sphere_covering.hpp).
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   std::string mesh_filename;
 };
