@@ -22,6 +22,7 @@
 #include "surfctl/geometry/plane.hpp"
 #include "surfctl/geometry/sphere.hpp"
 #include "surfctl/geometry/translated_surface.hpp"
+#include "surfctl/geometry/triangle_mesh.hpp"
 #include "surfctl/geometry/surface.hpp"
 #include "surfctl/geometry/surface_region.hpp"
 
@@ -170,6 +171,19 @@ void bindSceneAndClearances(py::module_& m) {
         },
         py::arg("path"), py::arg("scale") = Eigen::Vector3d::Ones().eval(), py::arg("spacing_ratio") = 1.0,
         "The (cached) sphere covering of a mesh file.");
+    m.def(
+        "read_triangle_mesh",
+        [](const std::string& path, const Eigen::Vector3d& scale) {
+          const TriangleMesh mesh = loadTriangleMesh(path, scale);
+          Eigen::MatrixX3d vertices(static_cast<Eigen::Index>(mesh.vertices.size()), 3);
+          for (std::size_t i = 0; i < mesh.vertices.size(); ++i) vertices.row(static_cast<Eigen::Index>(i)) = mesh.vertices[i];
+          Eigen::MatrixX3i triangles(static_cast<Eigen::Index>(mesh.triangles.size()), 3);
+          for (std::size_t i = 0; i < mesh.triangles.size(); ++i) triangles.row(static_cast<Eigen::Index>(i)) = mesh.triangles[i];
+          return py::make_tuple(vertices, triangles);
+        },
+        py::arg("path"), py::arg("scale") = Eigen::Vector3d::Ones().eval(),
+        "(vertices (n x 3, m, scale applied), triangles (k x 3)) of a mesh file, read by assimp as the covering "
+        "reads it; ValueError with the reason otherwise.");
   }
   if (!py::hasattr(m, "validate_body_spheres")) {
     m.def("validate_body_spheres", &validateBodySpheres, py::arg("model"), py::arg("spheres"));

@@ -9,19 +9,15 @@ draws for links that have no drawable geometry (and for any link on request).
 """
 from __future__ import annotations
 
-import re
-import struct
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from . import _core
 
-__all__ = ["surface_mesh", "scene_description", "read_mesh_file", "resolve_mesh_path", "MESH_SUFFIXES"]
+__all__ = ["surface_mesh", "scene_description", "read_mesh_file", "resolve_mesh_path"]
 
-#: Mesh files the replay can draw (read here, without a mesh library); others fall back to body spheres.
-MESH_SUFFIXES = (".stl", ".obj")
 _DECIMALS = 5  # 10 µm: far below what a screen shows, and it keeps the file small
 
 
@@ -60,72 +56,21 @@ def surface_mesh(surface: _core.Surface, regions=(), belt: Optional[_core.BeltZo
 
 
 # ---------------------------------------------------------------------- mesh files
-def resolve_mesh_path(filename: str, urdf_path: Optional[str]) -> Optional[Path]:
-    """The file a URDF mesh reference names: an absolute path, file://, a path relative to the URDF,
-    or package://NAME/REST found as a folder NAME beside the URDF or in one of its parent folders."""
-    if filename.startswith("file://"):
-        filename = filename[len("file://"):]
-    base = Path(urdf_path).resolve().parent if urdf_path else None
-    m = re.match(r"package://([^/]+)/(.*)", filename)
-    if m:
-        if base is None:
-            return None
-        package, rest = m.group(1), m.group(2)
-        for folder in (base, *base.parents):
-            candidates = [folder / package / rest] + ([folder / rest] if folder.name == package else [])
-            for candidate in candidates:
-                if candidate.exists():
-                    return candidate
+def resolve_mesh_path(filename: str, urdf_path: Optional[str],
+                      package_paths: Sequence[str] = ()) -> Optional[Path]:
+    """The file a URDF mesh reference names, found as the body model finds it (the core's
+    resolve_mesh_path: package://, file://, absolute, relative to the URDF); None if not found."""
+    try:
+        return Path(_core.resolve_mesh_path(filename, urdf_path or "", list(package_paths)))
+    except ValueError:
         return None
-    p = Path(filename)
-    if not p.is_absolute() and base is not None:
-        p = base / p
-    return p if p.exists() else None
 
 
-def _read_stl(data: bytes) -> Tuple[np.ndarray, np.ndarray]:
-    if len(data) >= 84:
-        (count,) = struct.unpack_from("<I", data, 80)
-        if 84 + 50 * count == len(data):  # binary STL: the size is exact
-            rec = np.frombuffer(data, dtype=np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")]),
-                                count=count, offset=84)
-            v = rec["v"].reshape(-1, 3).astype(float)
-            return v, np.arange(len(v)).reshape(-1, 3)
-    text = data.decode("utf-8", errors="replace")
-    v = np.array([[float(x) for x in line.split()[1:4]] for line in text.splitlines()
-                  if line.strip().startswith("vertex")], dtype=float).reshape(-1, 3)
-    if len(v) == 0 or len(v) % 3:
-        raise ValueError("not a binary or ASCII STL file")
-    return v, np.arange(len(v)).reshape(-1, 3)
-
-
-def _read_obj(data: bytes) -> Tuple[np.ndarray, np.ndarray]:
-    vertices, faces = [], []
-    for line in data.decode("utf-8", errors="replace").splitlines():
-        parts = line.split()
-        if not parts:
-            continue
-        if parts[0] == "v":
-            vertices.append([float(x) for x in parts[1:4]])
-        elif parts[0] == "f":
-            idx = [int(p.split("/")[0]) for p in parts[1:]]
-            idx = [i - 1 if i > 0 else len(vertices) + i for i in idx]
-            faces += [[idx[0], idx[k], idx[k + 1]] for k in range(1, len(idx) - 1)]  # a fan per polygon
-    if not vertices or not faces:
-        raise ValueError("no vertices or faces in the OBJ file")
-    return np.array(vertices, dtype=float), np.array(faces, dtype=np.int64)
-
-
-def read_mesh_file(path: Path) -> Tuple[np.ndarray, np.ndarray]:
-    """(vertices (n x 3), triangles (m x 3)) of an STL (binary or ASCII) or OBJ file."""
-    suffix = path.suffix.lower()
-    if suffix not in MESH_SUFFIXES:
-        raise ValueError(f"{path.name}: the replay reads {', '.join(MESH_SUFFIXES)} meshes, not {suffix or 'this'}")
-    data = path.read_bytes()
-    vertices, faces = _read_stl(data) if suffix == ".stl" else _read_obj(data)
-    if not np.all(np.isfinite(vertices)) or (faces.size and (faces.min() < 0 or faces.max() >= len(vertices))):
-        raise ValueError(f"{path.name}: non-finite vertices or face indices out of range")
-    return vertices, faces
+def read_mesh_file(path: Path, scale: Sequence[float] = (1.0, 1.0, 1.0)) -> Tuple[np.ndarray, np.ndarray]:
+    """(vertices (n x 3, scale applied), triangles (m x 3)) of any mesh file assimp reads (STL,
+    OBJ, DAE, ...), read by the core exactly as the sphere covering reads it."""
+    vertices, triangles = _core.read_triangle_mesh(str(path), np.asarray(scale, dtype=float))
+    return np.asarray(vertices, dtype=float), np.asarray(triangles, dtype=np.int64)
 
 
 # ---------------------------------------------------------------------- the arm
@@ -144,11 +89,10 @@ def _link_geometry(model: _core.RobotModel, link: str, urdf_path: Optional[str],
                 notes.append(f"link {link!r}: mesh {shape['mesh_filename']!r} not found; drawn by its body spheres")
                 continue
             try:
-                vertices, faces = read_mesh_file(path)
+                vertices, faces = read_mesh_file(path, shape["size"])  # a mesh's size is the URDF's scale
             except (ValueError, OSError) as exc:
                 notes.append(f"link {link!r}: {exc}; drawn by its body spheres")
                 continue
-            vertices = vertices * np.asarray(shape["size"], dtype=float)  # a mesh's size is the URDF's scale
             entry.update(type="mesh", positions=_rounded(vertices), indices=faces.ravel().tolist())
         shapes.append(entry)
     return shapes

@@ -118,24 +118,39 @@ def test_every_surface_type_meshes(kind):
 
 
 def test_mesh_files_are_read(tmp_path):
+    """The replay reads meshes through the core's assimp reader (STL, OBJ, DAE alike) and finds
+    them as the body model does."""
     tri = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype="<f4")
     binary = bytearray(80) + np.uint32(1).tobytes() + np.zeros(3, "<f4").tobytes() + tri.tobytes() + bytes(2)
     (tmp_path / "a.stl").write_bytes(bytes(binary))
     (tmp_path / "b.obj").write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")
     v, f = read_mesh_file(tmp_path / "a.stl")
-    np.testing.assert_allclose(v, tri)
-    v, f = read_mesh_file(tmp_path / "b.obj")
-    assert f.tolist() == [[0, 1, 2], [0, 2, 3]]
-    with pytest.raises(ValueError, match="dae"):
+    np.testing.assert_allclose(v[f].reshape(-1, 3), tri, atol=1e-7)
+    v, f = read_mesh_file(tmp_path / "b.obj", (2.0, 1.0, 1.0))
+    assert len(f) == 2 and np.ptp(v[:, 0]) == pytest.approx(2.0)
+    (tmp_path / "c.dae").write_text("not a mesh")
+    with pytest.raises(ValueError):
         read_mesh_file(tmp_path / "c.dae")
     pkg = tmp_path / "robot_description"
     (pkg / "meshes").mkdir(parents=True)
     (pkg / "meshes" / "l.stl").write_bytes(bytes(binary))
     (pkg / "urdf").mkdir()
     urdf = str(pkg / "urdf" / "r.urdf")
-    assert resolve_mesh_path("package://robot_description/meshes/l.stl", urdf) == pkg / "meshes" / "l.stl"
-    assert resolve_mesh_path("../meshes/l.stl", urdf) == pkg / "urdf" / ".." / "meshes" / "l.stl"
-    assert resolve_mesh_path("package://other/l.stl", urdf) is None
+    Path(urdf).write_text("<robot name='r'/>")
+    assert resolve_mesh_path("package://robot_description/meshes/l.stl", urdf).resolve() == pkg / "meshes" / "l.stl"
+    assert resolve_mesh_path("../meshes/l.stl", urdf).resolve() == pkg / "meshes" / "l.stl"
+    assert resolve_mesh_path("package://no_such_package_here/l.stl", urdf) is None
+
+
+def test_a_dae_mesh_of_a_real_robot_is_drawn():
+    """Every mesh of the example-robot-data Panda (DAE visual meshes exist beside the STL
+    collision ones) is readable by the replay's reader."""
+    robots = pytest.importorskip("mesh_robots")
+    meshes = sorted((Path(robots.ROBOTS_DIR) / "panda_description" / "meshes").rglob("*.dae"))
+    if not meshes:
+        pytest.skip("no DAE mesh in this example-robot-data")
+    v, f = read_mesh_file(meshes[0])
+    assert len(v) > 0 and len(f) > 0 and f.max() < len(v)
 
 
 SCALED_MESH_URDF = """<robot name="scaled">
