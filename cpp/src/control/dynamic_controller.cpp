@@ -72,7 +72,9 @@ DynamicController::DynamicController(std::shared_ptr<const RobotModel> model, co
   diag_.saturated.setZero(n);
   M_.setZero(n, n);
   J6_.setZero(6, n);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n);
+  // Size the factorization's storage here, so the per-step compute() allocates nothing. (Not
+  // by move-assigning LLT(n): that reads the fresh object's uninitialized info flag — UBSan.)
+  llt_.compute(Eigen::MatrixXd::Identity(n, n));
 }
 
 void DynamicController::safeTorque(const Eigen::Ref<const Eigen::VectorXd>& q,
