@@ -41,6 +41,23 @@ void bind_model(py::module_& m) {
       .def_readonly("effort", &JointInfo::effort)
       .def("__repr__", [](const JointInfo& j) { return "<JointInfo '" + j.name + "'>"; });
 
+  py::class_<PassiveJoint>(m, "PassiveJoint", "A joint off the chain, held at a position (docs/body-model.md).")
+      .def_readonly("name", &PassiveJoint::name)
+      .def_readonly("type", &PassiveJoint::type)
+      .def_readonly("lower", &PassiveJoint::lower)
+      .def_readonly("upper", &PassiveJoint::upper)
+      .def_readonly("mimics", &PassiveJoint::mimics)
+      .def_readonly("position", &PassiveJoint::position)
+      .def("__repr__", [](const PassiveJoint& j) { return "<PassiveJoint '" + j.name + "'>"; });
+  py::class_<AttachedLink>(m, "AttachedLink", "A link off the chain, carried by a chain link (docs/body-model.md).")
+      .def_readonly("name", &AttachedLink::name)
+      .def_readonly("chain_link", &AttachedLink::chain_link)
+      .def_property_readonly("chain_T_link", [](const AttachedLink& a) { return Eigen::Matrix4d(a.chain_T_link.matrix()); })
+      .def_readonly("passive_joints", &AttachedLink::passive_joints)
+      .def_readonly("has_mass", &AttachedLink::has_mass)
+      .def_readonly("unplaceable", &AttachedLink::unplaceable)
+      .def("__repr__", [](const AttachedLink& a) { return "<AttachedLink '" + a.name + "'>"; });
+
   py::class_<RobotModel>(m, "RobotModel",
                          "A serial arm from URDF: kinematics and dynamics (KDL). Components built from a model keep "
                          "their own copy.")
@@ -73,6 +90,11 @@ void bind_model(py::module_& m) {
                                return names;
                              })
       .def_property_readonly("joints", &RobotModel::joints)
+      .def_property_readonly("attached_links", &RobotModel::attachedLinks)
+      .def_property_readonly("passive_joints", &RobotModel::passiveJoints)
+      .def("set_passive_joint_positions", &RobotModel::setPassiveJointPositions, py::arg("positions"),
+           "Hold the named passive joints at these positions ([(name, value)]; the others at 0 clamped into their "
+           "limits) and re-place the attached links.")
       .def_property_readonly("has_dynamics", &RobotModel::hasDynamics)
       .def_property_readonly("moving_mass", &RobotModel::movingMass)
       .def("scale_masses", &RobotModel::scaleMasses, py::arg("factor"),

@@ -1,6 +1,7 @@
 #include "surfctl/model/robot_model.hpp"
 #include "surfctl/model/format.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cassert>
 #include <cmath>
@@ -109,6 +110,37 @@ const std::vector<JointInfo>& RobotModel::joints() const { return impl_->desc.jo
 int RobotModel::toolLinkIndex() const { return static_cast<int>(impl_->desc.links.size()) - 1; }
 const Eigen::Vector3d& RobotModel::toolOffset() const { return impl_->tool_offset; }
 bool RobotModel::hasDynamics() const { return impl_->has_dynamics; }
+
+const std::vector<AttachedLink>& RobotModel::attachedLinks() const { return impl_->desc.attachments.links; }
+const std::vector<PassiveJoint>& RobotModel::passiveJoints() const { return impl_->desc.attachments.joints; }
+
+void RobotModel::setPassiveJointPositions(const std::vector<std::pair<std::string, double>>& positions) {
+  detail::Attachments a = impl_->desc.attachments;
+  for (PassiveJoint& j : a.joints) j.position = std::clamp(0.0, j.lower, j.upper);
+  for (const auto& [name, value] : positions) {
+    const auto it = std::find_if(a.joints.begin(), a.joints.end(), [&](const PassiveJoint& j) { return j.name == name; });
+    if (it == a.joints.end()) {
+      std::string names;
+      for (const PassiveJoint& j : a.joints) {
+        if (j.mimics.empty()) names += (names.empty() ? "" : ", ") + j.name;
+      }
+      throw std::invalid_argument("joint '" + name + "' is not a passive joint of the model (passive joints: " +
+                                  (names.empty() ? std::string("none") : names) + ")");
+    }
+    if (!it->mimics.empty()) {
+      throw std::invalid_argument("joint '" + name + "' mimics joint '" + it->mimics + "'; set '" + it->mimics +
+                                  "' instead");
+    }
+    if (!std::isfinite(value) || value < it->lower || value > it->upper) {
+      throw std::invalid_argument("joint '" + name + "' = " + formatNumber(value) + ", expected a finite value in [" +
+                                  formatNumber(it->lower) + ", " + formatNumber(it->upper) + "]");
+    }
+    it->position = value;
+  }
+  detail::placeAttachments(a);
+  impl_->desc.attachments = std::move(a);
+  impl_->revision = nextModelRevision();
+}
 
 int RobotModel::linkIndex(const std::string& link_name) const {
   const auto& links = impl_->desc.links;

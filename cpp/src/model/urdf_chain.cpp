@@ -1,4 +1,5 @@
 #include "model/urdf_chain.hpp"
+#include "model/urdf_attachments.hpp"
 #include "surfctl/model/format.hpp"
 
 #include <algorithm>
@@ -12,7 +13,6 @@
 #include <urdf_parser/urdf_parser.h>
 
 namespace surfctl::detail {
-namespace {
 
 Eigen::Isometry3d toEigen(const urdf::Pose& pose) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -22,6 +22,8 @@ Eigen::Isometry3d toEigen(const urdf::Pose& pose) {
   T.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
   return T;
 }
+
+namespace {
 
 KDL::Frame toKdl(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d& R = T.linear();
@@ -78,6 +80,17 @@ std::vector<CollisionShape> collisionShapes(const urdf::Link& link) {
   return shapes;
 }
 
+}  // namespace
+
+Eigen::Vector3d unitAxis(const urdf::Joint& joint, const std::string& source) {
+  const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  const double n = axis.norm();
+  if (!std::isfinite(n) || n < 1e-12) {
+    throw std::invalid_argument(source + ": joint '" + joint.name + "' <axis xyz> is zero or not finite");
+  }
+  return axis / n;
+}
+
 LinkInfo describeLink(const urdf::Link& link, const std::string& source) {
   LinkInfo info;
   info.name = link.name;
@@ -102,8 +115,6 @@ LinkInfo describeLink(const urdf::Link& link, const std::string& source) {
   }
   return info;
 }
-
-}  // namespace
 
 std::string readTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::in | std::ios::binary);
@@ -192,11 +203,7 @@ ChainDescription buildChainFromUrdf(const std::string& xml, const std::string& s
                                       "'; expected independently actuated joints only (no <mimic>) between '" +
                                       base_link + "' and '" + tool_link + "'");
         }
-        const double n = axis.norm();
-        if (!std::isfinite(n) || n < 1e-12) {
-          throw std::invalid_argument(source + ": joint '" + joint.name + "' <axis xyz> is zero or not finite");
-        }
-        axis /= n;
+        axis = unitAxis(joint, source);
         const bool prismatic = joint.type == urdf::Joint::PRISMATIC;
         jinfo.type = prismatic ? JointType::Prismatic
                                : (joint.type == urdf::Joint::CONTINUOUS ? JointType::Continuous : JointType::Revolute);
@@ -253,6 +260,11 @@ ChainDescription buildChainFromUrdf(const std::string& xml, const std::string& s
     out.chain.addSegment(KDL::Segment(link.name, kdl_joint, origin, inertia));
     out.links.push_back(std::move(info));
   }
+
+  std::vector<std::string> chain_names;
+  for (const LinkInfo& l : out.links) chain_names.push_back(l.name);
+  out.attachments = collectAttachments(*model, chain_names, source);
+  placeAttachments(out.attachments);
 
   if (out.joints.empty()) {
     throw std::invalid_argument(source + ": the chain from '" + base_link + "' to '" + tool_link +

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model/urdf_attachments.hpp"
 #include "surfctl/model/robot_model.hpp"
 
 namespace surfctl::detail {
@@ -20,6 +21,7 @@ struct ChainDescription {
   std::vector<LinkInfo> links;    // base link first, tool link last
   std::vector<JointInfo> joints;  // actuated joints, chain order
   KDL::Chain chain;               // one segment per link after the base
+  Attachments attachments;        // the links off the chain
 };
 
 /// `source` names the file (or "<string>") in error messages.

@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "surfctl/model/robot_data.hpp"
@@ -89,6 +90,35 @@ struct JointInfo {
   double effort = 0.0;                 ///< effort limit (N·m or N)
 };
 
+/// A joint of the URDF tree that is not on the chain base → tool: it carries links that hang
+/// off the chain (a gripper's finger joints). Nothing commands it; the body model places the
+/// links behind it at `position` (robot.passive_joint_positions, docs/body-model.md).
+struct PassiveJoint {
+  std::string name;
+  JointType type = JointType::Revolute;
+  double lower = 0.0, upper = 0.0;  ///< URDF limits (±inf for continuous)
+  /// A URDF <mimic> of another passive joint: position = multiplier · that joint's + offset.
+  std::string mimics;
+  double multiplier = 1.0, offset = 0.0;
+  /// Where it is held: the scenario's value, else 0 clamped into [lower, upper].
+  double position = 0.0;
+};
+
+/// A link of the URDF tree that is not on the chain but moves rigidly with a chain link: through
+/// fixed joints and passive joints held at their positions (a hand below the tool link, its
+/// fingers, a sensor on the forearm, a pedestal above the base).
+struct AttachedLink {
+  std::string name;
+  int chain_link = 0;  ///< index in links() of the chain link that carries it
+  /// Its frame in the carrying chain link's frame, at the passive joints' positions.
+  Eigen::Isometry3d chain_T_link = Eigen::Isometry3d::Identity();
+  std::vector<int> passive_joints;  ///< indices in passiveJoints() on the way from the chain link
+  bool has_mass = false;            ///< a URDF <inertial> with mass > 0
+  std::vector<CollisionShape> collisions;
+  /// Non-empty when the link cannot be placed: a floating or planar joint lies on the way.
+  std::string unplaceable;
+};
+
 class RobotModel {
  public:
   /// Parse a URDF file and build the chain base_link → tool_link. The tool point is
@@ -115,6 +145,15 @@ class RobotModel {
   const std::string& toolLink() const;
   const std::vector<LinkInfo>& links() const;
   const std::vector<JointInfo>& joints() const;
+  /// Every other link of the URDF tree, each carried by a chain link (urdf tree order).
+  const std::vector<AttachedLink>& attachedLinks() const;
+  /// The joints on the way to the attached links that are not fixed.
+  const std::vector<PassiveJoint>& passiveJoints() const;
+  /// Hold the named passive joints at the given positions (the others at their defaults, 0
+  /// clamped into their limits; a mimic joint follows its joint) and re-place the attached links.
+  /// Throws std::invalid_argument naming the joint: not a passive joint, a mimic joint, a
+  /// value that is not finite or outside the joint's limits.
+  void setPassiveJointPositions(const std::vector<std::pair<std::string, double>>& positions);
   /// Index in links() of a link of the chain; throws std::invalid_argument naming it.
   int linkIndex(const std::string& link_name) const;
   int toolLinkIndex() const;
