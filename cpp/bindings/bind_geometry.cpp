@@ -126,7 +126,13 @@ void bindSceneAndClearances(py::module_& m) {
         .def_readonly("spheres", &LinkBodyModel::spheres)
         .def_readonly("overshoot", &LinkBodyModel::overshoot, "m; nan for explicit spheres and none")
         .def_readonly("unusable", &LinkBodyModel::unusable)
-        .def_readonly("missing", &LinkBodyModel::missing);
+        .def_readonly("missing", &LinkBodyModel::missing)
+        .def_readonly("attached_to", &LinkBodyModel::attached_to,
+                      "the chain link that carries a link off the chain; '' for a chain link")
+        .def_readonly("passive_joints", &LinkBodyModel::passive_joints,
+                      "(joint, position) of the passive joints on the way to a link off the chain")
+        .def_readonly("uncovered", &LinkBodyModel::uncovered,
+                      "m: how far the collision geometry reaches outside explicit spheres; nan when not checked");
     py::class_<BodyModel>(m, "BodyModel", "The robot's body spheres and, link by link, where they come from.")
         .def_readonly("spheres", &BodyModel::spheres)
         .def_readonly("links", &BodyModel::links)

@@ -80,6 +80,10 @@ def build_model(s: Scenario) -> _core.RobotModel:
             raise ScenarioError("robot.velocity_limits", f"got {len(r.velocity_limits)} entries, expected {n} (the "
                                 "robot's joint count)", s.source)
         model.set_velocity_limits(np.array(r.velocity_limits))
+    try:
+        model.set_passive_joint_positions(list(r.passive_joint_positions))
+    except ValueError as exc:
+        raise ScenarioError("robot.passive_joint_positions", str(exc), s.source) from None
     # The navigation function's joint-limit and workspace terms need finite limits; a continuous
     # joint has none (docs/bad-input.md, "Continuous joints"). Same words as the C++ builder.
     lower, upper = model.position_limits
@@ -140,7 +144,9 @@ def body_model_report(body: _core.BodyModel, allowed: bool) -> dict:
     """The body model as summary.json and `surfctl check` show it (docs/geometry.md)."""
     links = [{"link": l.link, "moving": l.moving, "source": l.source, "spheres": l.spheres,
               "overshoot": None if math.isnan(l.overshoot) else l.overshoot, "unusable": list(l.unusable),
-              "missing": l.missing} for l in body.links]
+              "missing": l.missing, "attached_to": l.attached_to or None,
+              "passive_joints": dict(l.passive_joints),
+              "uncovered": None if math.isnan(l.uncovered) else l.uncovered} for l in body.links]
     out = {"complete": body.complete, "allow_missing_collision": allowed, "spheres": len(body.spheres),
            "links": links, "links_without_geometry": [l["link"] for l in links if l["source"] == "none"],
            "missing_links": [l["link"] for l in links if l["missing"]], "warning": None}

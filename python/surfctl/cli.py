@@ -51,6 +51,10 @@ def _model_summary(model: RobotModel, urdf: str) -> str:
     if continuous:
         lines.append(f"continuous joints ({', '.join(continuous)}) have no position limits: a scenario must set "
                      "finite ones in [robot.position_limits] (docs/bad-input.md)")
+    for j in model.passive_joints:
+        held = f"follows {j.mimics}" if j.mimics else "held"
+        lines.append(f"passive joint {j.name} (off the chain, {j.type.name.lower()}, [{j.lower:.3f}, {j.upper:.3f}]): "
+                     f"{held} at {j.position:.4g} (robot.passive_joint_positions)")
     q0 = np.zeros(model.dof)
     tip = model.forward_kinematics(q0)[:3, 3]
     lines.append(f"tool point at q = 0 (world): {np.array2string(tip, precision=4)}")

@@ -45,7 +45,8 @@ def _read_body_spheres(data: Any, source: Optional[str]) -> Tuple[BodySphereSpec
 def _read_robot(data: Any, source: Optional[str]) -> RobotSpec:
     t = Table("robot", data, source, ("urdf", "base_link", "tool_link", "base_position", "base_rpy", "tool_offset",
                                        "tip_radius", "position_limits", "velocity_limits", "body_sphere_spacing",
-                                       "body_spheres", "allow_missing_collision", "package_paths"))
+                                       "body_spheres", "allow_missing_collision", "package_paths",
+                                       "passive_joint_positions"))
     d = RobotSpec()
     lower = upper = None
     if t.has("position_limits"):
@@ -73,7 +74,15 @@ def _read_robot(data: Any, source: Optional[str]) -> RobotSpec:
         body_spheres=_read_body_spheres(t.data.get("body_spheres", []), source),
         allow_missing_collision=t.get("allow_missing_collision", boolean, d.allow_missing_collision),
         package_paths=_read_package_paths(t.data.get("package_paths", []), source),
+        passive_joint_positions=_read_passive_joint_positions(t.data.get("passive_joint_positions", {}), source),
     )
+
+
+def _read_passive_joint_positions(data: Any, source: Optional[str]) -> Tuple[Tuple[str, float], ...]:
+    if not isinstance(data, dict):
+        raise ScenarioError("robot.passive_joint_positions", f"got {_format.value(data)} ({type_name(data)}), "
+                            "expected a table of joint name = position", source)
+    return tuple((name, number(f"robot.passive_joint_positions.{name}", data[name], source)) for name in sorted(data))
 
 
 def _read_package_paths(data: Any, source: Optional[str]) -> Tuple[str, ...]:

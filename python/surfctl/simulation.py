@@ -38,10 +38,17 @@ def describe_body_model(report: Dict[str, Any]) -> List[str]:
     lines.append("body model: " + ("complete" if report["complete"] else "INCOMPLETE")
                  + f", {report['spheres']} spheres")
     for link in report["links"]:
-        text = f"  {link['link']}: {link['spheres']} spheres ({link['source']}"
+        indent = "    " if link["attached_to"] else "  "
+        text = f"{indent}{link['link']}: {link['spheres']} spheres ({link['source']}"
         if link["overshoot"] is not None:
             text += f", overshoot {link['overshoot'] * 1000:.1f} mm"
+        if link["uncovered"] is not None:
+            text += f", geometry up to {link['uncovered'] * 1000:.1f} mm outside the spheres"
         text += ")"
+        if link["attached_to"]:
+            text += f"; off the chain, carried by {link['attached_to']}"
+            if link["passive_joints"]:
+                text += " with " + ", ".join(f"{j} = {_format.number(v)}" for j, v in link["passive_joints"].items())
         if link["unusable"]:
             text += "; cannot use " + ", ".join(link["unusable"])
         if link["missing"]:

@@ -51,6 +51,8 @@ class RobotSpec:
     body_spheres: Tuple[BodySphereSpec, ...] = ()
     allow_missing_collision: bool = False    #: run with holes in the body model; the reports say so
     package_paths: Tuple[str, ...] = ()      #: folders searched first for package:// meshes (relative to the scenario file)
+    #: (joint, position) where the passive joints off the chain are held, in name order (docs/body-model.md)
+    passive_joint_positions: Tuple[Tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)

@@ -51,12 +51,13 @@ class Oracle:
         pin.framesForwardKinematics(self.model, self.data, q_pin)
         pin.updateGeometryPlacements(self.model, self.data, self.geom, self.gdata, q_pin)
 
-    def points_in_link(self, k: int, samples: int = 4) -> np.ndarray:
+    def points_in_link(self, k: int, samples: int = 4, frame: str = "") -> np.ndarray:
         """Vertices and barycentric samples of the triangles (meshes), or surface samples
-        (primitives) of geometry k, in its link's frame (placements of place())."""
+        (primitives) of geometry k, in its link's frame or the named link's (placements of place())."""
         g = self.geom.geometryObjects[k]
         pts = shape_points(g.geometry, samples)
-        lMg = self.data.oMf[g.parentFrame].inverse() * self.gdata.oMg[k]
+        parent = self.model.getFrameId(frame) if frame else g.parentFrame
+        lMg = self.data.oMf[parent].inverse() * self.gdata.oMg[k]
         return pts @ lMg.rotation.T + lMg.translation
 
     def distance(self, k: int, shape: coal.CollisionGeometry, pose: pin.SE3) -> float:
@@ -96,15 +97,18 @@ def shape_points(shape, samples: int) -> np.ndarray:
 
 
 def pin_configuration(oracle: Oracle, model: "surfctl.RobotModel", q: np.ndarray) -> np.ndarray:
-    """Pinocchio's q for surfctl's joint vector (by joint name; other joints at neutral)."""
+    """Pinocchio's q for surfctl's joint vector and passive joints' positions (by joint name;
+    other joints at neutral)."""
     qp = pin.neutral(oracle.model)
-    for i, j in enumerate(model.joints):
-        jid = oracle.model.getJointId(j.name)
+    values = [(j.name, q[i]) for i, j in enumerate(model.joints)]
+    values += [(j.name, j.position) for j in model.passive_joints]
+    for name, value in values:
+        jid = oracle.model.getJointId(name)
         idx = oracle.model.joints[jid].idx_q
         if oracle.model.joints[jid].nq == 2:  # a continuous joint: (cos, sin)
-            qp[idx:idx + 2] = (np.cos(q[i]), np.sin(q[i]))
+            qp[idx:idx + 2] = (np.cos(value), np.sin(value))
         else:
-            qp[idx] = q[i]
+            qp[idx] = value
     return qp
 
 
@@ -114,6 +118,18 @@ def chain_geometry(oracle: Oracle, model) -> Iterator[Tuple[int, str]]:
     for k in range(len(oracle.geom.geometryObjects)):
         if oracle.link_of(k) in names:
             yield k, oracle.link_of(k)
+
+
+def body_geometry(oracle: Oracle, model) -> Iterator[Tuple[int, str, str]]:
+    """(geometry index, link, carrier) for every collision geometry of a chain link (its own
+    carrier) or of a link off the chain (the chain link carrying it in surfctl's body model)."""
+    names = list(model.link_names)
+    carrier = {n: n for n in names}
+    carrier.update({a.name: names[a.chain_link] for a in model.attached_links})
+    for k in range(len(oracle.geom.geometryObjects)):
+        link = oracle.link_of(k)
+        if link in carrier:
+            yield k, link, carrier[link]
 
 
 def _tf(M: "pin.SE3") -> "coal.Transform3s":

@@ -14,6 +14,7 @@ from surfctl import ScenarioError
 from surfctl.build import build_model
 from surfctl.cli import main
 from surfctl.loading import scenario_from_dict
+from surfctl.read_scenario import read_scenario
 from surfctl.simulation import Simulation
 from surfctl.summary import BODY_MODEL_NA, format_summary, summarize
 
@@ -145,10 +146,50 @@ def test_explicit_sphere_errors_name_the_field(paper_dict):
     assert error(paper_dict, body_spheres={"link": "link4"}).field == "robot.body_spheres"
     assert error(paper_dict, allow_missing_collision=1).field == "robot.allow_missing_collision"
     # An explicit sphere replaces the covering of its link only.
-    s = scenario(paper_dict, body_spheres=[ok])
+    s = scenario(paper_dict, body_spheres=[ok], allow_missing_collision=True)
     body = surfctl.build.build_body_model(s, build_model(s))
     sources = {l.link: (l.source, l.spheres) for l in body.links}
     assert sources["link4"] == ("explicit", 1) and sources["link3"][0] == "collision"
+
+
+def test_explicit_spheres_that_leave_geometry_outside_are_a_hole(paper_dict):
+    """One 6 cm sphere for link4 leaves most of its primitives outside: refused naming the link
+    and the distance (the C++ builder's words, test_scenario_attached_links.cpp); allowed, the
+    reports carry the distance; the PA10's own covering given explicitly leaves nothing outside."""
+    one = [{"link": "link4", "center": [0.0, 0.0, 0.1], "radius": 0.06}]
+    message = str(error(paper_dict, body_spheres=one))
+    assert "robot: the body model has holes: link 'link4' (pa10): its robot.body_spheres leave its collision " \
+           "geometry up to " in message and " mm outside them" in message
+    s = scenario(paper_dict, body_spheres=one, allow_missing_collision=True).with_overrides(controller="kinematic",
+                                                                                          max_duration=0.05)
+    sim = Simulation(s)
+    link4 = next(l for l in sim.body_report["links"] if l["link"] == "link4")
+    assert link4["missing"] and 0.09 < link4["uncovered"] < 0.11  # measured 98.1 mm
+    assert f"link4: 1 spheres (explicit, geometry up to {link4['uncovered'] * 1000:.1f} mm outside the spheres)" \
+        in sim.describe_setup()
+    reference = Simulation(surfctl.load_scenario("paper").with_overrides(controller="kinematic", max_duration=0.1))
+    names = reference.model.link_names
+    given = [{"link": names[b.link], "center": list(b.center), "radius": b.radius}
+             for b in reference.scene.body_spheres]
+    s = scenario(paper_dict, body_spheres=given)
+    body = surfctl.build.build_body_model(s, build_model(s))
+    assert body.complete
+    assert max(l.uncovered for l in body.links if l.source == "explicit") <= 1e-6
+
+
+def test_passive_joint_position_errors_name_the_field(paper_dict):
+    """The same words as the C++ reader and builder (test_scenario_attached_links.cpp)."""
+    err = error(paper_dict, passive_joint_positions=3)
+    assert err.field == "robot.passive_joint_positions"
+    assert "robot.passive_joint_positions: got 3 (an integer), expected a table of joint name = position" in str(err)
+    assert error(paper_dict, passive_joint_positions={"a": "x"}).field == "robot.passive_joint_positions.a"
+    assert error(paper_dict, passive_joint_positions={"a": float("nan")}).field == "robot.passive_joint_positions.a"
+    data = copy.deepcopy(paper_dict)
+    data["robot"]["passive_joint_positions"] = {"b": 0.5, "a": 2}
+    assert read_scenario(data).robot.passive_joint_positions == (("a", 2.0), ("b", 0.5))
+    err = error(paper_dict, passive_joint_positions={"j1": 0.1})
+    assert "robot.passive_joint_positions: joint 'j1' is not a passive joint of the model (passive joints: none)" \
+        in str(err)
 
 
 def test_no_false_pass_with_a_hole(paper_dict, tmp_path):

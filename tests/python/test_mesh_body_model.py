@@ -15,11 +15,11 @@ from surfctl import _core
 from surfctl.errors import ScenarioError
 from surfctl.loading import scenario_from_dict
 
-from mesh_robots import ROBOTS, ROBOTS_DIR, Oracle, chain_geometry
+from mesh_robots import ROBOTS, ROBOTS_DIR, Oracle, body_geometry, chain_geometry, pin_configuration
 
 # Measured with body_sphere_spacing = 1 (docs/body-model.md has the table): each robot's sphere
 # count (exact) and a regression bound 10 % above its worst overshoot, m.
-EXPECTED = {"panda": (28, 0.046), "panda_collision": (45, 0.075), "ur5": (23, 0.077), "xarm7": (22, 0.108),
+EXPECTED = {"panda": (52, 0.046), "panda_collision": (53, 0.075), "ur5": (25, 0.077), "xarm7": (22, 0.108),
             "pa10": (69, 0.116)}
 
 
@@ -29,20 +29,7 @@ def test_every_collision_point_is_inside_the_spheres(name):
     model = _core.RobotModel.from_urdf(robot.urdf, robot.base_link, robot.tool_link)
     body = _core.body_model(model, 1.0, urdf_path=robot.urdf)
     assert body.complete, body.missing_description(robot.urdf)
-    oracle = Oracle(robot.urdf)
-    oracle.place(oracle_neutral(oracle))
-    names = list(model.link_names)
-    checked = 0
-    for k, link in chain_geometry(oracle, model):
-        li = names.index(link)
-        spheres = [s for s in body.spheres if s.link == li]
-        assert spheres, f"{name}: link {link} has collision geometry and no spheres"
-        c = np.array([s.center for s in spheres])
-        r = np.array([s.radius for s in spheres])
-        pts = oracle.points_in_link(k)
-        outside = (np.linalg.norm(pts[:, None, :] - c[None, :, :], axis=2) - r[None, :]).min(axis=1)
-        assert outside.max() <= 1e-6, f"{name}: {oracle.geom.geometryObjects[k].name} is {outside.max():.2e} m outside"
-        checked += 1
+    checked = inside_spheres(name, robot.urdf, model, body)
     assert checked >= 7
     moving = [l for l in body.links if l.moving and l.spheres > 0]
     worst = max(l.overshoot for l in moving)
@@ -50,6 +37,54 @@ def test_every_collision_point_is_inside_the_spheres(name):
     print(f"{name}: {len(body.spheres)} spheres on {checked} geometries, worst overshoot {worst * 1000:.1f} mm")
     assert len(body.spheres) == count
     assert 0.0 < worst <= bound
+
+
+def inside_spheres(name, urdf, model, body) -> int:
+    """Every sample of every collision geometry in surfctl's body model (the chain's and the
+    carried links', at the model's passive joint positions), as coal places it, is inside the
+    spheres of its carrier link; returns the number of geometries checked."""
+    oracle = Oracle(urdf)
+    oracle.place(pin_configuration(oracle, model, np.zeros(model.dof)))
+    names = list(model.link_names)
+    checked = 0
+    for k, link, carrier in body_geometry(oracle, model):
+        spheres = [s for s in body.spheres if s.link == names.index(carrier)]
+        assert spheres, f"{name}: link {link} has collision geometry and no spheres"
+        c = np.array([s.center for s in spheres])
+        r = np.array([s.radius for s in spheres])
+        pts = oracle.points_in_link(k, frame=carrier)
+        outside = (np.linalg.norm(pts[:, None, :] - c[None, :, :], axis=2) - r[None, :]).min(axis=1)
+        assert outside.max() <= 1e-6, f"{name}: {oracle.geom.geometryObjects[k].name} is {outside.max():.2e} m outside"
+        checked += 1
+    return checked
+
+
+def test_the_panda_hand_and_fingers_off_the_chain_are_covered_where_they_are_held():
+    """The Panda with panda_link7 as tool link: the hand (fixed joints) and the fingers (passive
+    prismatic joints, one a mimic) are off the chain; open fingers are covered where coal puts
+    them, closed ones (the default) too, and a finger position outside its limits is refused."""
+    robot = ROBOTS["panda"]
+    model = _core.RobotModel.from_urdf(robot.urdf, robot.base_link, "panda_link7")
+    carried = {a.name: model.link_names[a.chain_link] for a in model.attached_links}
+    assert carried["panda_hand"] == carried["panda_leftfinger"] == carried["panda_rightfinger"] == "panda_link7"
+    fingers = {j.name: j for j in model.passive_joints}
+    assert fingers["panda_finger_joint2"].mimics == "panda_finger_joint1"
+    closed = _core.body_model(model, 1.0, urdf_path=robot.urdf)
+    assert closed.complete, closed.missing_description(robot.urdf)
+    assert inside_spheres("panda", robot.urdf, model, closed) >= 10
+    model.set_passive_joint_positions([("panda_finger_joint1", 0.04)])
+    assert {j.name: j.position for j in model.passive_joints}["panda_finger_joint2"] == pytest.approx(0.04)
+    opened = _core.body_model(model, 1.0, urdf_path=robot.urdf)
+    assert inside_spheres("panda", robot.urdf, model, opened) >= 10
+    left = next(l for l in opened.links if l.link == "panda_leftfinger")
+    assert left.attached_to == "panda_link7" and left.spheres > 0 and left.source == "collision"
+    assert dict(left.passive_joints) == {"panda_finger_joint1": 0.04}
+    # The closed fingers' spheres do not hold the open fingers: the placement matters.
+    model.set_passive_joint_positions([])
+    with pytest.raises(AssertionError, match="outside"):
+        inside_spheres("panda", robot.urdf, model, opened)
+    with pytest.raises(ValueError, match=r"joint 'panda_finger_joint1' = 0.05, expected a finite value in \[0.0, 0.04\]"):
+        model.set_passive_joint_positions([("panda_finger_joint1", 0.05)])
 
 
 def oracle_neutral(oracle):

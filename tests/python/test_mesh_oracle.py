@@ -23,7 +23,7 @@ from surfctl.loading import scenario_from_dict
 from surfctl.simulation import Simulation
 from surfctl.summary import summarize
 
-from mesh_robots import ROBOTS, Oracle, _tf, chain_geometry, pin_configuration
+from mesh_robots import ROBOTS, Oracle, _tf, body_geometry, pin_configuration, shape_points
 
 ORACLE_EVERY = 40
 GAP = 0.05  # m: the obstacle's distance from the arm's real geometry at the target posture
@@ -31,7 +31,7 @@ SEMI_AXES = (0.04, 0.04, 0.04)
 # Robot, elbow link, tool offset, sphere surface centre: each presses the top of a 0.15 m
 # sphere in front of it; the obstacle goes beside its elbow, GAP from its meshes at the target.
 MATRIX = {
-    "panda": ("panda_link4", (0.0, 0.0, 0.10), (0.45, 0.0, 0.15)),
+    "panda": ("panda_link4", (0.0, 0.0, 0.15), (0.45, 0.0, 0.15)),
     "ur5": ("forearm_link", (0.0, 0.0, 0.05), (0.0, 0.45, 0.10)),
     "xarm7": ("link4", (0.0, 0.0, 0.05), (0.45, 0.0, 0.15)),
     "pa10": ("link4", (0.0, 0.0, 0.10), (0.0, 0.0, -0.35)),
@@ -95,8 +95,8 @@ def posture_gap(name, sim, q):
     root_T_world = oracle.data.oMf[oracle.model.getFrameId(sim.model.base_link)] * \
         pin.SE3(np.array(sim.model.base_placement)).inverse()
     shape = coal.Ellipsoid(*SEMI_AXES)
-    geoms = list(chain_geometry(oracle, sim.model))
-    return lambda c: min(oracle.distance(g, shape, root_T_world * pin.SE3(np.eye(3), np.asarray(c))) for g, _ in geoms)
+    geoms = list(body_geometry(oracle, sim.model))
+    return lambda c: min(oracle.distance(g, shape, root_T_world * pin.SE3(np.eye(3), np.asarray(c))) for g, _, _ in geoms)
 
 
 def oracle_clearances(name, sim, log, obstacles):
@@ -107,7 +107,7 @@ def oracle_clearances(name, sim, log, obstacles):
     shapes = [(coal.Ellipsoid(*o.semi_axes), pin.SE3(rpy_matrix(o.rotation_rpy), np.array(o.center)))
               for o in obstacles]
     tip = coal.Sphere(sim.scenario.robot.tip_radius)
-    geoms = list(chain_geometry(oracle, sim.model))
+    geoms = list(body_geometry(oracle, sim.model))
     steps = list(range(0, len(log), ORACLE_EVERY)) + [len(log) - 1]
     oracle.place(pin_configuration(oracle, sim.model, log.q[0]))
     # surfctl's world = base placement x the base link; Pinocchio's = the URDF root.
@@ -119,7 +119,7 @@ def oracle_clearances(name, sim, log, obstacles):
         best = np.inf
         for shape, pose in shapes:
             local = root_T_world * pose
-            for g, _ in geoms:
+            for g, _, _ in geoms:
                 best = min(best, oracle.distance(g, shape, local))
             tip_pose = pin.SE3(np.eye(3), np.array(sim.model.forward_kinematics(log.q[k]))[:3, 3])
             best = min(best, coal_distance(tip, tip_pose, shape, pose))
@@ -166,34 +166,6 @@ def without_collision(urdf: str, link: str) -> str:
     return head + f'<link name="{link}">' + re.sub(r"<collision.*?</collision>", "", body, flags=re.S) + "</link>" + tail
 
 
-def point_only_on(name, sim, link, q):
-    """A vertex of `link`'s collision mesh at posture q (world, coal's reading) farthest from
-    surfctl's spheres of every other link, and that distance."""
-    oracle = Oracle(ROBOTS[name].urdf)
-    oracle.place(pin_configuration(oracle, sim.model, q))
-    root_T_base = oracle.data.oMf[oracle.model.getFrameId(sim.model.base_link)]
-    world_T_root = pin.SE3(np.array(sim.model.base_placement)) * root_T_base.inverse()
-    names = list(sim.model.link_names)
-    others = []
-    for b in sim.scene.body_spheres:
-        if names[b.link] != link:
-            T = np.array(sim.model.link_pose(q, names[b.link]))
-            others.append((T[:3, :3] @ np.array(b.center) + T[:3, 3], b.radius))
-    centres = np.array([c for c, _ in others])
-    radii = np.array([r for _, r in others])
-    best, where = -1.0, None
-    for g, owner in chain_geometry(oracle, sim.model):
-        if owner != link:
-            continue
-        oMg = oracle.gdata.oMg[g]
-        for v in np.array(oracle.geom.geometryObjects[g].geometry.vertices()):
-            p = world_T_root.act(oMg.act(v))
-            d = (np.linalg.norm(centres - p, axis=1) - radii).min()
-            if d > best:
-                best, where = d, p
-    return where, best
-
-
 def test_no_false_pass_with_a_link_left_out():
     """The Panda's elbow link without collision geometry (an allowed hole) and a small obstacle
     on its real mesh at the start, clear of every other link's spheres: the run goes ahead
@@ -205,14 +177,7 @@ def test_no_false_pass_with_a_link_left_out():
     try:
         data = scenario_dict(name)
         data["robot"].update(urdf=str(urdf), allow_missing_collision=True)
-        sim0 = Simulation(scenario_from_dict(copy.deepcopy(data), source="panda-hole.toml"))
-        q0 = np.array(sim0.q0)
-        p, free = point_only_on(name, sim0, elbow, q0)
-        assert free > 0.03, f"no point of {elbow} is 3 cm clear of the other links' spheres ({free:.3f} m)"
-        data["task"]["start_joints"] = list(q0)
-        del data["task"]["start_tool_position"]
-        data["obstacles"] = [{"center": list(p), "semi_axes": [0.015, 0.015, 0.015]}]
-        s = scenario_from_dict(data, source="panda-hole.toml")
+        _, s = obstacle_on_link_at_start(name, data, elbow, 0.015, 0.03, "panda-hole.toml")
         sim = Simulation(s)
         assert sim.body_report["missing_links"] == [elbow]
         log = sim.run()
@@ -225,3 +190,81 @@ def test_no_false_pass_with_a_link_left_out():
         assert summary["body_model_complete"] is False
     finally:
         urdf.unlink()
+
+
+def test_an_obstacle_on_the_fingers_off_the_chain_does_not_pass():
+    """The Panda's fingers hang off the chain (tool link panda_hand, passive finger joints held
+    closed). A 1 cm obstacle on the left finger's real geometry at the start, clear of every other
+    link's spheres: the set-up refuses the start, naming the finger's sphere (before the fingers
+    were in the body model it was accepted). The same obstacle where the finger is at the target
+    posture: the target's IK finds no posture that keeps the fingers clear, and says so. (The
+    matrix run above checks the fingers' clearance against coal along a run.)"""
+    name, finger = "panda", "panda_leftfinger"
+    sim0, s = obstacle_on_link_at_start(name, scenario_dict(name), finger, 0.01, 0.012, "panda-fingers.toml")
+    assert any(l["link"] == finger and l["attached_to"] == "panda_hand" and l["spheres"] > 0
+               for l in sim0.body_report["links"])
+    with pytest.raises(ScenarioError, match=r"at this start the pair panda_leftfinger/\d+/\d+ x obstacle 0 overlaps"):
+        Simulation(s)
+    p, free = point_only_on(name, sim0, finger, np.array(sim0.q_target))
+    assert free > 0.012
+    data = scenario_dict(name)
+    data["obstacles"] = [{"center": list(p), "semi_axes": [0.01] * 3}]
+    with pytest.raises(ScenarioError, match=r"no feasible q_d .* clearance 'panda_leftfinger/\d+/\d+ x obstacle 0'"):
+        Simulation(scenario_from_dict(data, source="panda-fingers.toml"))
+
+
+def test_fingers_pressed_into_the_surface_are_a_collision_naming_them():
+    """The Panda's tip 10 cm beyond panda_hand is inside the closed fingers (they end 11.3 cm out):
+    pressing, the fingers reach the surface. The body model sees it — a fatal collision event
+    naming the finger and its carrier — where, without the fingers, the run passed."""
+    data = scenario_dict("panda")
+    data["robot"]["tool_offset"] = [0.0, 0.0, 0.10]
+    s = scenario_from_dict(data, source="panda-short-tip.toml")
+    sim = Simulation(s)
+    log = sim.run()
+    hits = [e["description"] for e in sim.events if e["type"] == "collision"]
+    assert any("link 'panda_leftfinger' (carried by 'panda_hand') and the surface" in h for h in hits), hits
+    assert summarize(log, s)["passed"] is False
+
+
+def obstacle_on_link_at_start(name, data, link, radius, min_free, source):
+    """The scenario `data` started at its own start posture q0 with a ball of `radius` centred on
+    the point of `link`'s real geometry farthest from every other link's spheres (at least
+    `min_free` from them); returns the simulation without the obstacle and the scenario."""
+    sim0 = Simulation(scenario_from_dict(copy.deepcopy(data), source=source))
+    q0 = np.array(sim0.q0)
+    p, free = point_only_on(name, sim0, link, q0)
+    assert free > min_free, f"no point of {link} is {min_free} m clear of the other links' spheres ({free:.3f} m)"
+    data = copy.deepcopy(data)
+    data["task"]["start_joints"] = list(q0)
+    del data["task"]["start_tool_position"]
+    data["obstacles"] = [{"center": list(p), "semi_axes": [radius] * 3}]
+    return sim0, scenario_from_dict(data, source=source)
+
+
+def point_only_on(name, sim, link, q):
+    """A vertex (a surface sample of a primitive) of `link`'s collision geometry at posture q (world, coal's reading, passive joints
+    where surfctl holds them) farthest from surfctl's spheres of every other link (a carrier's
+    and the links it carries are other links), and that distance."""
+    oracle = Oracle(ROBOTS[name].urdf)
+    oracle.place(pin_configuration(oracle, sim.model, q))
+    root_T_base = oracle.data.oMf[oracle.model.getFrameId(sim.model.base_link)]
+    world_T_root = pin.SE3(np.array(sim.model.base_placement)) * root_T_base.inverse()
+    names = list(sim.model.link_names)
+    others = []
+    for b in sim.scene.body_spheres:
+        if not b.name.startswith(link + "/"):
+            T = np.array(sim.model.link_pose(q, names[b.link]))
+            others.append((T[:3, :3] @ np.array(b.center) + T[:3, 3], b.radius))
+    centres = np.array([c for c, _ in others])
+    radii = np.array([r for _, r in others])
+    best, where = -1.0, None
+    for g, owner, _ in body_geometry(oracle, sim.model):
+        if owner != link:
+            continue
+        for v in shape_points(oracle.geom.geometryObjects[g].geometry, 1):
+            p = world_T_root.act(oracle.gdata.oMg[g].act(v))
+            d = (np.linalg.norm(centres - p, axis=1) - radii).min()
+            if d > best:
+                best, where = d, p
+    return where, best

@@ -238,6 +238,11 @@ RobotModel buildRobotModel(const ScenarioSpec& s) {
     }
     model->setVelocityLimits(*r.velocity_limits);
   }
+  try {
+    model->setPassiveJointPositions(r.passive_joint_positions);
+  } catch (const std::invalid_argument& e) {
+    fail(s, "robot.passive_joint_positions", e.what());
+  }
   // The navigation function's joint-limit and workspace terms need finite limits; a
   // continuous joint has none (docs/bad-input.md, "Continuous joints").
   const auto [lower, upper] = std::make_pair(model->positionLower(), model->positionUpper());

@@ -51,7 +51,7 @@ RobotSpec parseRobot(const Context& c, const toml::node* node) {
   const Table t(c, "robot", node,
                 {"urdf", "base_link", "tool_link", "base_position", "base_rpy", "tool_offset", "tip_radius",
                  "position_limits", "velocity_limits", "body_sphere_spacing", "body_spheres",
-                 "allow_missing_collision", "package_paths"});
+                 "allow_missing_collision", "package_paths", "passive_joint_positions"});
   const RobotSpec d;
   RobotSpec r;
   if (const toml::node* pl_node = t.find("position_limits")) {
@@ -98,6 +98,21 @@ RobotSpec parseRobot(const Context& c, const toml::node* node) {
     for (std::size_t i = 0; i < entries->size(); ++i) {
       r.package_paths.push_back(
           scenario_detail::string(c, indexed("robot.package_paths", static_cast<int>(i)), *entries->get(i)));
+    }
+  }
+  if (const toml::node* pj = t.find("passive_joint_positions")) {
+    const toml::table* table = pj->as_table();
+    if (table == nullptr) {
+      c.fail("robot.passive_joint_positions", "got " + scenario_detail::describe(*pj) + " (" +
+                                                  scenario_detail::typeName(*pj) +
+                                                  "), expected a table of joint name = position");
+    }
+    std::vector<std::string> names;
+    for (const auto& kv : *table) names.emplace_back(kv.first.str());
+    std::sort(names.begin(), names.end());
+    for (const std::string& name : names) {
+      r.passive_joint_positions.emplace_back(
+          name, scenario_detail::number(c, "robot.passive_joint_positions." + name, *table->get(name)));
     }
   }
   return r;

@@ -166,7 +166,14 @@ std::string Simulation::collisionDescription(const SimEvent& e) const {
     if (sphere < 0) return "the tool tip";
     if (sphere >= static_cast<int>(scene_.body_spheres.size())) return "body sphere " + std::to_string(sphere);
     const BodySphere& b = scene_.body_spheres[static_cast<std::size_t>(sphere)];
-    return "link '" + model_->links()[static_cast<std::size_t>(b.link)].name + "'";
+    const std::string& carrier = model_->links()[static_cast<std::size_t>(b.link)].name;
+    // A covering sphere is named "link/shape/i" after the link whose geometry it covers, which
+    // for a link off the chain is not the chain link whose frame carries it (bodyModel).
+    const std::string owner = b.name.substr(0, b.name.find('/'));
+    for (const AttachedLink& a : model_->attachedLinks()) {
+      if (a.name == owner && a.chain_link == b.link) return "link '" + owner + "' (carried by '" + carrier + "')";
+    }
+    return "link '" + carrier + "'";
   };
   switch (static_cast<PlantEventType>(e.index)) {
     case PlantEventType::LinkLinkCollision: return link(e.body_sphere) + " and " + link(e.other);

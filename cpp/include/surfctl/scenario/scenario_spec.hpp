@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "surfctl/simulation/fault_injection.hpp"
@@ -44,6 +45,9 @@ struct RobotSpec {
   /// Folders searched first for package://NAME/... mesh files (geometry/mesh_path.hpp);
   /// relative entries resolved against the scenario file's folder.
   std::vector<std::string> package_paths;
+  /// Where the passive joints (off the chain, e.g. a gripper's fingers) are held, by joint name
+  /// in key order; the others at 0 clamped into their limits (docs/body-model.md).
+  std::vector<std::pair<std::string, double>> passive_joint_positions;
 };
 
 struct SurfaceSpec {
