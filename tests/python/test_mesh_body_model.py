@@ -87,6 +87,19 @@ def test_the_panda_hand_and_fingers_off_the_chain_are_covered_where_they_are_hel
         model.set_passive_joint_positions([("panda_finger_joint1", 0.05)])
 
 
+def test_model_command_lists_the_passive_joints_and_the_carried_links(capsys):
+    from surfctl.cli import main
+    robot = ROBOTS["panda"]
+    assert main(["model", robot.urdf, robot.base_link, "panda_link7"]) == 0
+    out = capsys.readouterr().out
+    assert "passive joint panda_finger_joint1 (off the chain, prismatic, [0.000, 0.040]): held at 0 " \
+           "(robot.passive_joint_positions)" in out
+    assert "passive joint panda_finger_joint2 (off the chain, prismatic, [0.000, 0.040]): follows " \
+           "panda_finger_joint1 at 0" in out
+    assert "    panda_leftfinger: 12 spheres (collision, overshoot 8.2 mm); off the chain, carried by panda_link7 " \
+           "with panda_finger_joint1 = 0" in out
+
+
 def oracle_neutral(oracle):
     import pinocchio as pin
     return pin.neutral(oracle.model)

@@ -224,7 +224,11 @@ def test_fingers_pressed_into_the_surface_are_a_collision_naming_them():
     log = sim.run()
     hits = [e["description"] for e in sim.events if e["type"] == "collision"]
     assert any("link 'panda_leftfinger' (carried by 'panda_hand') and the surface" in h for h in hits), hits
-    assert summarize(log, s)["passed"] is False
+    summary = summarize(log, s)
+    assert summary["passed"] is False
+    left = next(l for l in summary["body_model"]["links"] if l["link"] == "panda_leftfinger")
+    assert left["attached_to"] == "panda_hand" and left["passive_joints"] == {"panda_finger_joint1": 0.0}
+    assert left["spheres"] > 0 and left["uncovered"] is None
 
 
 def obstacle_on_link_at_start(name, data, link, radius, min_free, source):
