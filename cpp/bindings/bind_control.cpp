@@ -92,6 +92,8 @@ void bind_control(py::module_& m) {
       .def_readwrite("cross_epsilon", &DynamicControllerParams::cross_epsilon, "(rad/s)^2")
       .def_readwrite("fd_step", &DynamicControllerParams::fd_step, "s")
       .def_readwrite("compensate_contact", &DynamicControllerParams::compensate_contact)
+      .def_readwrite("midpoint_torque", &DynamicControllerParams::midpoint_torque,
+                     "evaluate M, C qd, G at the period's predicted midpoint state (the torque is held)")
       .def_readwrite("rate_guard", &DynamicControllerParams::rate_guard)
       .def_readwrite("rate_guard_margin", &DynamicControllerParams::rate_guard_margin)
       .def_readwrite("period", &DynamicControllerParams::period, "s")
@@ -105,7 +107,7 @@ void bind_control(py::module_& m) {
       .def("__repr__", [](const py::object& self) {
         return fieldRepr(self, "DynamicControllerParams",
                          {"pi2", "cross_gain", "cross_term", "cross_epsilon", "fd_step", "compensate_contact",
-                          "rate_guard", "rate_guard_margin", "period", "contact_speed_guard", "contact_stiffness",
+                          "midpoint_torque", "rate_guard", "rate_guard_margin", "period", "contact_speed_guard", "contact_stiffness",
                           "contact_damping", "contact_braking", "force_adaptation",
                           "kinematic"});
       });

@@ -36,13 +36,13 @@ def test_every_run_that_starts_keeps_the_hard_claims(campaign, records):
     assert table["scenarios"] == 12 == table["refused"] + table["ran"]
     assert table["ran"] >= 6, "most small-campaign scenarios must run"
     broken = [(r["name"], r["cause"]) for r in records if r["outcome"] == "ran" and not r["hard_ok"]]
-    # Until the open-surface work (issue 14, part 1) is on main, a tip that crosses a plane patch's
-    # or a cylinder wall's border sees the distance jump and may break them; nothing else may.
-    assert all(r["surface"] in ("plane", "cylinder") and r["h_jump"] > campaign.H_JUMP for r in records
-               if r["outcome"] == "ran" and not r["hard_ok"]), broken
-    closed = [r for r in records if r["outcome"] == "ran" and r["surface"] in ("ellipsoid", "sphere")]
-    assert closed and all(r["hard_ok"] for r in closed)
-    assert max(r["max_joint_velocity_ratio"] for r in closed) <= 0.985  # regression: measured 0.9813
+    assert not broken, broken
+    ran = [r for r in records if r["outcome"] == "ran"]
+    assert {r["surface"] for r in ran} == set(campaign.SURFACE_TYPES), "every surface type must run"
+    # Regression: measured 0.9821 (sphere) with the midpoint computed torque; the open surfaces
+    # (the border, docs/geometry.md) no longer see a distance jump.
+    assert max(r["max_joint_velocity_ratio"] for r in ran) <= 0.985
+    assert max(r["h_jump"] for r in ran) < campaign.H_JUMP
     for r in records:
         if r["outcome"] == "refused":
             assert r["reason"] and r["message"]

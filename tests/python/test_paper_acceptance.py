@@ -41,11 +41,11 @@ def test_paper_scenario_meets_every_claim(paper_run):
     # away from the stabilization target; the lead-in of docs/navigation.md §4.1).
     assert summary["track_error_initial"] == pytest.approx(0.19, abs=0.005)
     # Regression bounds near today's measured values (docs/scenario.md), so a change that
-    # makes the run worse but stays inside the paper's bounds is caught: max ratio 0.980,
+    # makes the run worse but stays inside the paper's bounds is caught:
     # joint margin 0.574 rad, obstacle clearance >= 0.101 m (a lower bound: docs/scenario.md),
     # region clearance 0.166 m, contact at step 934 (943 before the target was chosen by travel
     # time, docs/reference.md §3), stabilization 1.6e-14 m and 2.0000 N, tracking from 0.1898 m
-    # to 4.6e-6 m (second half) at 2.00001 N, max ratio 0.981.
+    # to 2.0e-6 m (second half) at 2.00001 N; max ratio 0.9804 with the midpoint torque.
     assert summary["max_joint_velocity_ratio"] <= 0.99
     assert summary["min_joint_limit_margin"] >= 0.5
     assert summary["min_obstacle_clearance"] >= 0.09

@@ -12,34 +12,37 @@ from surfctl.loading import scenario_from_dict
 
 from surface_matrix import CASES, case_id, scenario_dict
 
-# Measured 2026-12-15 (bench/surface_matrix.py): per case the max joint-rate ratio, the
-# stabilization force error |mean − F_d| (N) and position error (m), the tracking error
-# (max over the second half, m). The bounds below are these with a margin; the claims'
+# Measured 2026-12-15 with the midpoint computed torque (bench/surface_matrix.py): per case
+# the max joint-rate ratio at the physics rate, the stabilization force error |mean − F_d| (N)
+# and position error (m), the tracking error (max over the second half, m). The start-point
+# torque had ellipsoid-paper-raster at 1.0027 u_max (the saturated set toggling in the
+# approach, docs/navigation.md §3 "The held torque") and sphere-centre at 0.9986. The bounds below are these with a margin; the claims'
 # own bounds (ratio ≤ 1, 5 % of F_d, 2 mm, 1 cm) are checked separately.
 REGRESSION = {
-    "ellipsoid-paper-stabilize": (0.9804, 1.89e-09, 1.11e-12, None),
-    "ellipsoid-paper-ellipse": (0.9804, 1.89e-09, 1.11e-12, 6.33e-06),
-    "ellipsoid-turned-stabilize": (0.9834, 5.44e-10, 1.97e-14, None),
-    "ellipsoid-turned-ellipse": (0.9834, 5.44e-10, 1.97e-14, 2.44e-06),
-    "ellipsoid-turned-raster": (0.9834, 5.44e-10, 1.97e-14, 1.71e-05),
-    "sphere-centre-stabilize": (0.9986, 7.84e-10, 4.61e-14, None),
-    "sphere-centre-ellipse": (0.9986, 7.84e-10, 4.61e-14, 4.48e-06),
-    "sphere-centre-raster": (0.9986, 7.84e-10, 4.61e-14, 6.37e-06),
-    "sphere-offset-stabilize": (0.9833, 1.01e-09, 6.81e-13, None),
-    "sphere-offset-ellipse": (0.9833, 1.01e-09, 6.81e-13, 3.79e-06),
-    "sphere-offset-raster": (0.9833, 1.01e-09, 6.81e-13, 2.07e-06),
-    "plane-wall-stabilize": (0.9956, 6.69e-11, 9.12e-15, None),
-    "plane-wall-ellipse": (0.9956, 6.69e-11, 9.12e-15, 2.2e-06),
-    "plane-wall-raster": (0.9956, 6.69e-11, 9.12e-15, 1.03e-05),
-    "plane-tilted-stabilize": (0.985, 1.6e-09, 2.35e-14, None),
-    "plane-tilted-ellipse": (0.985, 1.6e-09, 2.35e-14, 3.35e-06),
-    "plane-tilted-raster": (0.985, 1.6e-09, 2.35e-14, 8.55e-06),
-    "cylinder-column-stabilize": (0.9938, 5.08e-11, 1.68e-14, None),
-    "cylinder-column-ellipse": (0.9938, 5.08e-11, 1.68e-14, 1.3e-06),
-    "cylinder-column-raster": (0.9938, 5.08e-11, 1.68e-14, 8.68e-06),
-    "cylinder-pipe-stabilize": (0.9953, 1.52e-08, 2.53e-14, None),
-    "cylinder-pipe-ellipse": (0.9953, 1.52e-08, 2.53e-14, 3.7e-06),
-    "cylinder-pipe-raster": (0.9953, 1.52e-08, 2.53e-14, 8.63e-06),
+    "ellipsoid-paper-stabilize": (0.9804, 1.92e-09, 1.68e-14, None),
+    "ellipsoid-paper-ellipse": (0.9804, 1.92e-09, 1.68e-14, 3.43e-06),
+    "ellipsoid-paper-raster": (0.9857, 2.82e-07, 3.64e-14, 1.13e-05),
+    "ellipsoid-turned-stabilize": (0.9803, 5.45e-10, 5.5e-14, None),
+    "ellipsoid-turned-ellipse": (0.9803, 5.45e-10, 5.5e-14, 1.25e-06),
+    "ellipsoid-turned-raster": (0.9803, 5.45e-10, 5.5e-14, 1.29e-05),
+    "sphere-centre-stabilize": (0.9846, 7.65e-10, 8.49e-15, None),
+    "sphere-centre-ellipse": (0.9846, 7.65e-10, 8.49e-15, 2.47e-07),
+    "sphere-centre-raster": (0.9846, 7.65e-10, 8.49e-15, 2.83e-06),
+    "sphere-offset-stabilize": (0.9810, 1.13e-09, 2.05e-14, None),
+    "sphere-offset-ellipse": (0.9810, 1.13e-09, 2.05e-14, 1.04e-06),
+    "sphere-offset-raster": (0.9810, 1.13e-09, 2.05e-14, 2.17e-06),
+    "plane-wall-stabilize": (0.9849, 9.55e-06, 2.21e-14, None),
+    "plane-wall-ellipse": (0.9849, 9.55e-06, 2.21e-14, 3.87e-06),
+    "plane-wall-raster": (0.9849, 9.55e-06, 2.21e-14, 9.63e-06),
+    "plane-tilted-stabilize": (0.9866, 1.6e-09, 2.45e-14, None),
+    "plane-tilted-ellipse": (0.9866, 1.6e-09, 2.45e-14, 3.5e-06),
+    "plane-tilted-raster": (0.9866, 1.6e-09, 2.45e-14, 1.24e-05),
+    "cylinder-column-stabilize": (0.9803, 6.02e-11, 1.87e-14, None),
+    "cylinder-column-ellipse": (0.9803, 6.02e-11, 1.87e-14, 5.79e-07),
+    "cylinder-column-raster": (0.9803, 6.02e-11, 1.87e-14, 7.19e-06),
+    "cylinder-pipe-stabilize": (0.9859, 1.24e-06, 2.93e-14, None),
+    "cylinder-pipe-ellipse": (0.9859, 1.24e-06, 2.93e-14, 1.33e-06),
+    "cylinder-pipe-raster": (0.9859, 1.24e-06, 2.93e-14, 6.03e-06),
 }
 
 
@@ -62,24 +65,7 @@ def runs(paper_dict):
     return run
 
 
-# Known failure (issue 14, part 2, still open): during the approach — mode A, no contact —
-# the set of saturated joints toggles and the commanded rate of j1 jumps within two periods
-# (0.98 -> 0.24 -> 1.0027 u_max at t = 1.17 s, measured at the physics rate after the
-# contact-speed bound landed); the plant's small departure from the computed-torque model
-# then overshoots the limit. Everything else of the run holds. strict: it must start
-# passing once the rate guard bounds the per-period rate change.
-KNOWN_FAILURES = {
-    "ellipsoid-paper-raster": "approach (mode A, no contact): j1 1.0027 u_max at t = 1.17 s as the saturated set toggles",
-}
-
-
-def _param(case):
-    cid = case_id(case)
-    marks = [pytest.mark.xfail(reason=KNOWN_FAILURES[cid], strict=True)] if cid in KNOWN_FAILURES else []
-    return pytest.param(case, id=cid, marks=marks)
-
-
-@pytest.mark.parametrize("case", [_param(c) for c in CASES])
+@pytest.mark.parametrize("case", CASES, ids=[case_id(c) for c in CASES])
 def test_every_applicable_claim_holds(runs, case):
     scenario, summary = runs(case)
     table = {c["name"]: c for c in summary["claims"]}

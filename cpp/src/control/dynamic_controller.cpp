@@ -66,7 +66,7 @@ DynamicController::DynamicController(std::shared_ptr<const RobotModel> model, co
   const int n = dof();
   for (Eigen::VectorXd* v : {&diag_.xi, &diag_.pi1, &diag_.U, &diag_.y, &diag_.tau, &diag_.f_new, &f0_, &fp_, &fm_,
                              &qp_, &qm_, &qdp_, &qdm_, &qdp_d_, &qdm_d_, &grad_, &c_, &g_, &guard_lo_, &guard_hi_,
-                             &normal_q_, &normal_k_}) {
+                             &normal_q_, &normal_k_, &q_mid_, &qd_mid_}) {
     v->setZero(n);
   }
   diag_.saturated.setZero(n);
@@ -242,8 +242,18 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
   // exactly the inverse dynamics at (q, q̇, q̈ = y): one recursive Newton–Euler pass
   // instead of three (KDL's JntToMass, JntToCoriolis and JntToGravity); the same
   // quantity, different rounding (tests/cpp/model/test_robot_model.cpp checks the identity).
+  // The plant holds τ over the period while the state moves along q̈ = y; evaluated at that
+  // motion's midpoint, the mean acceleration over the period is y up to O(T²) instead of
+  // O(T) (the midpoint rule), so q̇ + T y — what the rate guard bounds — is what the arm does.
   const RobotModel& m = model();
-  m.inverseDynamics(data_, q, qd, d.y, tau);
+  if (params_.midpoint_torque) {
+    const double T = params_.period;
+    q_mid_ = q + (0.5 * T) * qd + (0.125 * T * T) * d.y;
+    qd_mid_ = qd + (0.5 * T) * d.y;
+    m.inverseDynamics(data_, q_mid_, qd_mid_, d.y, tau);
+  } else {
+    m.inverseDynamics(data_, q, qd, d.y, tau);
+  }
   if (params_.compensate_contact) {
     m.forwardKinematics(data_, q);
     m.toolJacobian(data_, J6_);

@@ -82,19 +82,24 @@ TEST(DynamicController, BacksteppingLawMatchesAHandComputation) {
   ASSERT_TRUE(field.field(NavigationMode::A, q - e * qd + 0.5 * e * e * qdd_d, q_d - e * qd_d + 0.5 * e * e * qdd_d,
                           qd_d - e * qdd_d, fm));
   const Eigen::VectorXd pi1 = (fp - fm) / (2.0 * e);
-  // U = π1 − π2 ξ − k_V ∇V; y = U + q̈_d; τ = M y + C q̇ + G + J_vᵀ F from KDL's three
-  // separate solvers (the controller uses one Newton–Euler pass).
+  // U = π1 − π2 ξ − k_V ∇V; y = U + q̈_d; τ = M y + C q̇ + G at the period's predicted
+  // midpoint (q + ½T q̇ + ⅛T² y, q̇ + ½T y), + J_v(q)ᵀ F, from KDL's three separate solvers
+  // (the controller uses one Newton–Euler pass).
   const Eigen::VectorXd U = pi1 - params.pi2 * xi - params.cross_gain * grad;
   const Eigen::VectorXd y = U + qdd_d;
   Eigen::MatrixXd M(7, 7), J(6, 7);
   Eigen::VectorXd c(7), g(7);
   RobotData data(model);
-  model.massMatrix(data, q, M);
-  model.coriolis(data, q, qd, c);
-  model.gravityTorque(data, q, g);
-  model.forwardKinematics(data, q);
-  model.toolJacobian(data, J);
-  const Eigen::VectorXd tau_hand = M * y + c + g + J.topRows(3).transpose() * force;
+  auto handTorque = [&](const Eigen::VectorXd& qq, const Eigen::VectorXd& vv) {
+    model.massMatrix(data, qq, M);
+    model.coriolis(data, qq, vv, c);
+    model.gravityTorque(data, qq, g);
+    model.forwardKinematics(data, q);
+    model.toolJacobian(data, J);
+    return Eigen::VectorXd(M * y + c + g + J.topRows(3).transpose() * force);
+  };
+  const double T = params.period;
+  const Eigen::VectorXd tau_hand = handTorque(q + 0.5 * T * qd + 0.125 * T * T * y, qd + 0.5 * T * y);
 
   EXPECT_LT((d.xi - xi).norm(), 1e-14);
   EXPECT_LT((d.pi1 - pi1).norm(), 1e-9 * (1.0 + pi1.norm()));
@@ -102,6 +107,14 @@ TEST(DynamicController, BacksteppingLawMatchesAHandComputation) {
   EXPECT_LT((d.y - y).norm(), 1e-9 * (1.0 + y.norm()));
   EXPECT_LT((tau - tau_hand).norm(), 1e-9 * (1.0 + tau_hand.norm()));
   EXPECT_EQ(d.guarded, 0);
+  // midpoint_torque = false: the paper's τ sampled at the period's start; the two differ.
+  params.midpoint_torque = false;
+  DynamicController start_point(model, scene, std::nullopt, params);
+  Eigen::VectorXd tau_start(7);
+  start_point.step(NavigationMode::A, q, qd, q_d, qd_d, qdd_d, force, tau_start);
+  const Eigen::VectorXd tau_start_hand = handTorque(q, qd);
+  EXPECT_LT((tau_start - tau_start_hand).norm(), 1e-9 * (1.0 + tau_start_hand.norm()));
+  EXPECT_GT((tau_start - tau).norm(), 1e-9 * (1.0 + tau.norm()));
 }
 
 TEST(DynamicController, PaperCrossTermIsItsRegularizedFormula) {

@@ -13,7 +13,8 @@
 //   y  = U + q̈_d
 //   τ  = M(q) y + C(q, q̇) q̇ + G(q) + J_v(q)ᵀ F
 // with F the measured force the tool applies to the surface (world frame) and J_v the
-// tool point's linear Jacobian.
+// tool point's linear Jacobian; M, C q̇ and G are evaluated at the period's predicted
+// midpoint state, since τ is held over the period (`midpoint_torque`).
 //
 // Real-time contract: construct once; step() allocates nothing and never throws. When
 // the input is not finite or the state leaves the valid set it reports a status and
@@ -36,6 +37,13 @@ struct DynamicControllerParams {
   double cross_epsilon = 1e-6; ///< regularization of the paper's cross term, (rad/s)²
   double fd_step = 1e-4;       ///< ε of the central difference for π1, s
   bool compensate_contact = true;  ///< include J_vᵀ F
+  /// Evaluate τ's M, C q̇ and G at the period's midpoint (q + ½T q̇ + ⅛T² y, q̇ + ½T y) instead
+  /// of at its start. The plant holds τ for the whole period while q and q̇ move (by up to the
+  /// rate range in one period when the saturated set changes), and the start-point torque then
+  /// misses T y by a fraction of T y that grows with the rates — 2.7 % of u_max measured on the
+  /// PA10; the midpoint makes the mean acceleration over the period y to second order, which is
+  /// what the rate guard's q̇ + T y assumes (docs/navigation.md §3, "The held torque").
+  bool midpoint_torque = true;
   /// Rate guard: clamp y so that q̇ + T y stays inside ±u_max over the next period T.
   /// Backstepping drives ξ → 0 only asymptotically, so in a transient (starting at rest
   /// with f_new on its bound, say) q̇ can overshoot u_max by a few percent; the guard makes
@@ -128,6 +136,7 @@ class DynamicController {
   DynamicDiagnostics diag_;
   Eigen::VectorXd f0_, fp_, fm_, qp_, qm_, qdp_, qdm_, qdp_d_, qdm_d_, grad_, c_, g_;
   Eigen::VectorXd guard_lo_, guard_hi_, normal_q_, normal_k_;  // the rate guard's box; J_vᵀN, M⁻¹J_vᵀN
+  Eigen::VectorXd q_mid_, qd_mid_;  // the period's predicted midpoint state, where τ is evaluated
   Eigen::MatrixXd M_, J6_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
