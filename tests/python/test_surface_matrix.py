@@ -93,3 +93,30 @@ def test_every_applicable_claim_holds(runs, case):
         assert summary["track_error_max_second_half"] <= _bound(track_err, 0.5, 1e-5)
     else:
         assert track_err is None and summary["track_error_max_second_half"] is None
+
+
+def test_the_start_point_torque_breaks_the_limit_the_midpoint_torque_keeps(paper_dict, runs, monkeypatch):
+    """ellipsoid-paper-raster's approach (mode A, no contact): where the saturated set toggles, the
+    guard lets T y span most of the rate range in one period. The torque held over that period,
+    evaluated at its start, misses q̇ + T y by ~2.7 % of u_max and j1 reaches 1.0027 u_max
+    (measured); evaluated at the period's midpoint (the default) the run stays at 0.9857
+    (docs/navigation.md §3, "The held torque"). The claim can fail: here it does, on purpose."""
+    import surfctl.simulation as simulation_module
+
+    build_params = simulation_module.build_params
+
+    def start_point(s):
+        p = build_params(s)
+        p.midpoint_torque = False
+        return p
+
+    case = ("ellipsoid-paper", "raster")
+    _, midpoint = runs(case)
+    monkeypatch.setattr(simulation_module, "build_params", start_point)
+    scenario = scenario_from_dict(scenario_dict(paper_dict, *case), source="start-point.toml")
+    sim = surfctl.Simulation(scenario)
+    sim.run(progress=False)
+    held = surfctl.summarize(sim.log, scenario)
+    assert held["max_joint_velocity_ratio"] > 1.0  # measured 1.0027
+    assert not held["passed"]
+    assert midpoint["max_joint_velocity_ratio"] <= 0.99  # measured 0.9857
