@@ -19,7 +19,12 @@ made 0.2 × 0.12 rad.
 import copy
 import math
 
-# Short phases: the matrix must cost minutes of CI, not the paper run's 20 s each.
+# Short phases: the matrix must cost minutes of CI, not the paper run's 20 s each. What is left
+# is the tracking phase's simulated length (measured 2026-12-15: 22-27 s on the cylinders, 57 s
+# for sphere-centre's ellipse, 6-11 s elsewhere; 60-95 us of CPU a step, so 1.0-1.5 s of CPU per
+# such case, the rest of their wall time being the shared machine): the path's time scaling is
+# uniform in u, so the wrist's (j5) peak rate along the lifted path — 2.9x its mean on the
+# column's ellipse, 5.7x on sphere-centre's — sets the pace of the whole path.
 _TIMES = {"approach_timeout": 20.0, "stabilize_duration": 2.5, "track_settle": 0.5}
 
 SURFACES = {
