@@ -97,6 +97,14 @@ void DynamicController::safeTorque(const Eigen::Ref<const Eigen::VectorXd>& q,
   diag_.tau = tau;
 }
 
+void DynamicController::toolKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (tool_kinematics_ready_) return;
+  const RobotModel& m = model();
+  m.forwardKinematics(data_, q);
+  m.toolJacobian(data_, J6_);
+  tool_kinematics_ready_ = true;
+}
+
 // The tool's speed along the surface normal at the end of the period, n_qᵀ(q̇ + T y) with
 // n_q = J_vᵀ N, is kept within the braking profile toward the surface and within ±v_c in
 // contact (contact_speed_bound.hpp), inside the guard's box. Far from the surface the profile
@@ -108,9 +116,8 @@ void DynamicController::boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd
   DynamicDiagnostics& d = diag_;
   const RobotModel& m = model();
   const double T = params_.period, a_b = params_.contact_braking;
-  m.forwardKinematics(data_, q);
+  toolKinematics(q);
   const BeltState contact = belt->state(m.toolPoint(data_));
-  m.toolJacobian(data_, J6_);
   normal_q_.noalias() = J6_.topRows(3).transpose() * contact.projection.gradient;
   const double outward_now = normal_q_.dot(qd);
   const double outward_next = outward_now + T * normal_q_.dot(d.y);
@@ -143,6 +150,7 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
                                                   const Eigen::Vector3d& force, Eigen::Ref<Eigen::VectorXd> tau) {
   DynamicDiagnostics& d = diag_;
   const int n = dof();
+  tool_kinematics_ready_ = false;
   d.kinks = 0;
   d.guarded = 0;
   d.violated = NavigationFactor::None;
@@ -245,8 +253,7 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
   const RobotModel& m = model();
   m.inverseDynamics(data_, q, qd, d.y, tau);
   if (params_.compensate_contact) {
-    m.forwardKinematics(data_, q);
-    m.toolJacobian(data_, J6_);
+    toolKinematics(q);
     tau.noalias() += J6_.topRows(3).transpose() * force;
   }
   if (!tau.allFinite()) {

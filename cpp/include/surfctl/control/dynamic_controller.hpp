@@ -119,6 +119,9 @@ class DynamicController {
 
  private:
   void boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
+  /// FK at q (into data_) and the tool Jacobian J6_, computed at most once per step: the
+  /// contact-speed bound and the contact compensation both need them at the same q.
+  void toolKinematics(const Eigen::Ref<const Eigen::VectorXd>& q);
   void safeTorque(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                   Eigen::Ref<Eigen::VectorXd> tau);
 
@@ -129,6 +132,7 @@ class DynamicController {
   Eigen::VectorXd f0_, fp_, fm_, qp_, qm_, qdp_, qdm_, qdp_d_, qdm_d_, grad_, c_, g_;
   Eigen::VectorXd guard_lo_, guard_hi_, normal_q_, normal_k_;  // the rate guard's box; J_vᵀN, M⁻¹J_vᵀN
   Eigen::MatrixXd M_, J6_;
+  bool tool_kinematics_ready_ = false;  // data_'s FK and J6_ are those of this step's q
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 
