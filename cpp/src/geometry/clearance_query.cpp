@@ -1,5 +1,6 @@
 #include "surfctl/geometry/clearance_query.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 
@@ -63,6 +64,7 @@ ClearanceQuery::ClearanceQuery(const RobotModel& model, const Scene& scene) : sc
     groups_.push_back(g);
   }
   group_far_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0);
+  group_bound_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0.0);
   for (const BodySphere& s : scene_.body_spheres) sphere_names_.push_back(s.name.empty() ? "sphere" : s.name);
 }
 
@@ -168,10 +170,13 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
     // radius; the small margin absorbs the rounding of both.
     const double threshold = cutoff + g.radius + 1e-9;
     char* far = &group_far_[gi * n_targets];
+    double* bound = &group_bound_[gi * n_targets];
     for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
-      far[o] = scene_.obstacles[o].shape().signedDistanceLowerBound(c) > threshold ? 1 : 0;
+      bound[o] = scene_.obstacles[o].shape().signedDistanceLowerBound(c);
+      far[o] = bound[o] > threshold ? 1 : 0;
     }
-    far[n_targets - 1] = scene_.surface && scene_.surface->signedDistanceLowerBound(c) > threshold ? 1 : 0;
+    bound[n_targets - 1] = scene_.surface ? scene_.surface->signedDistanceLowerBound(c) : 0.0;
+    far[n_targets - 1] = scene_.surface && bound[n_targets - 1] > threshold ? 1 : 0;
     for (int s = g.first; s < g.first + g.count; ++s) {
       const int first = sphere_first_pair_[static_cast<std::size_t>(s)];
       const int count = sphere_pair_count_[static_cast<std::size_t>(s)];
@@ -198,6 +203,39 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
   const Eigen::Vector3d tip = model.toolPoint(data);
   for (int i = 0; i < size(); ++i) {
     if (pairs_[static_cast<std::size_t>(i)].sphere < 0) evaluatePair(model, data, i, tip, cutoff, best);
+  }
+}
+
+void ClearanceQuery::evaluateNearWithMinima(const RobotModel& model, const RobotData& data, double cutoff) {
+  evaluateNear(model, data, cutoff);
+  const std::size_t n_targets = scene_.obstacles.size() + 1;
+  double best = minValue();
+  double best_obstacle = minValue(ClearanceKind::BodyObstacle);
+  double best_surface = minValue(ClearanceKind::BodySurface);
+  for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
+    const SphereGroup& g = groups_[gi];
+    for (std::size_t t = 0; t < n_targets; ++t) {
+      if (!group_far_[gi * n_targets + t]) continue;
+      const bool surface = t == n_targets - 1;
+      double& kind_best = surface ? best_surface : best_obstacle;
+      // Every member's value is ≥ this (1-Lipschitz bound; the margin covers rounding), so
+      // a group above the kind's minimum cannot change it.
+      if (group_bound_[gi * n_targets + t] - g.radius - 1e-9 > kind_best) continue;
+      for (int s = g.first; s < g.first + g.count; ++s) {
+        const int first = sphere_first_pair_[static_cast<std::size_t>(s)];
+        const int count = sphere_pair_count_[static_cast<std::size_t>(s)];
+        for (int i = first; i < first + count; ++i) {
+          const ClearancePair& pr = pairs_[static_cast<std::size_t>(i)];
+          if (surface != (pr.kind == ClearanceKind::BodySurface) || (!surface && pr.other != static_cast<int>(t))) {
+            continue;
+          }
+          const BodySphere& b = scene_.body_spheres[static_cast<std::size_t>(s)];
+          sphere_world_[static_cast<std::size_t>(s)] = model.pointPosition(data, b.link, b.center);
+          evaluatePair(model, data, i, sphere_world_[static_cast<std::size_t>(s)], cutoff, best);
+          kind_best = std::min(kind_best, values_[i]);
+        }
+      }
+    }
   }
 }
 

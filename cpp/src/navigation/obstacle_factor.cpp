@@ -18,7 +18,7 @@ void NavigationFunction::obstacleFactors(bool field_only) {
   if (field_only) {
     clearance_.evaluateNear(*model_, data_, d);
   } else {
-    clearance_.evaluate(*model_, data_, d);
+    clearance_.evaluateNearWithMinima(*model_, data_, d);  // the log's minima, at evaluateNear's cost
   }
   e.min_clearance = clearance_.minValue();
   e.min_clearance_pair = clearance_.argmin();

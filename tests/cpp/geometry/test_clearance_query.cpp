@@ -130,6 +130,40 @@ TEST(ClearanceQuery, CutoffKeepsTheMinimumExact) {
   }
 }
 
+TEST(ClearanceQuery, NearWithMinimaGivesTheFullEvaluationsMinima) {
+  // The navigation function's nominal evaluation: evaluateNear's culling, with the minima a
+  // log reports (of each kind, also beyond the cutoff) exactly as evaluate() gives them.
+  RobotModel model = buildRobotModel(test::paperSpec());
+  const Scene scene = paperScene(model);
+  ClearanceQuery full(model, scene), lazy(model, scene);
+  RobotData data(model);
+  std::mt19937 rng(11);
+  int skipped = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double cutoff = trial % 2 == 0 ? 0.08 : 0.02;
+    model.forwardKinematics(data, test::randomConfiguration(model, rng, 0.1));
+    full.evaluate(model, data, cutoff);
+    lazy.evaluateNearWithMinima(model, data, cutoff);
+    for (ClearanceKind kind : {ClearanceKind::BodyObstacle, ClearanceKind::BodySurface, ClearanceKind::TipRegion,
+                               ClearanceKind::TipObstacle}) {
+      EXPECT_EQ(lazy.minValue(kind), full.minValue(kind)) << "trial " << trial;
+    }
+    EXPECT_EQ(lazy.minValue(), full.minValue());
+    EXPECT_EQ(lazy.argmin(), full.argmin());
+    for (int i = 0; i < full.size(); ++i) {
+      if (std::isinf(lazy.value(i))) {
+        ++skipped;
+        EXPECT_GT(full.value(i), cutoff);  // only pairs beyond the cutoff are left out
+        continue;
+      }
+      EXPECT_EQ(lazy.value(i), full.value(i));
+      EXPECT_EQ(lazy.exact(i), full.exact(i));
+      EXPECT_TRUE(lazy.gradient(i) == full.gradient(i));
+    }
+  }
+  EXPECT_GT(skipped, 1000);  // it does cull (else it would be evaluate() under another name)
+}
+
 TEST(ClearanceQuery, PairsAndExclusions) {
   RobotModel model = test::pa10();
   const Scene scene = paperScene(model);
@@ -158,6 +192,7 @@ TEST(ClearanceQuery, EvaluateAllocatesNothing) {
   test::AllocationCounter counter;
   query.evaluate(model, data);
   query.evaluate(model, data, 0.1);
+  query.evaluateNearWithMinima(model, data, 0.08);
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_TRUE(std::isfinite(query.minValue()));
 }

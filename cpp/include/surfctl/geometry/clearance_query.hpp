@@ -50,6 +50,15 @@ class ClearanceQuery {
   /// gives it, so value(i) and gradient(i) agree with evaluate() for every pair whose
   /// value is ≤ cutoff, and minValue() does whenever it is ≤ cutoff. Allocation-free.
   void evaluateNear(const RobotModel& model, const RobotData& data, double cutoff);
+  /// evaluateNear(), then the minima completed: minValue(), minValue(kind) and argmin()
+  /// are those evaluate() gives (for a log that reports the smallest clearance of each
+  /// kind also when it is beyond cutoff), while the field's pairs cost what evaluateNear's
+  /// do. A skipped group is looked at only if its bound (the group centre's lower bound
+  /// minus the group radius, below every member's value) could undercut the smallest value
+  /// of its kind found so far; its pairs then get evaluate()'s values. Pairs still skipped
+  /// keep value +inf. (An exact tie between two pairs' values may name another pair than
+  /// evaluate() would; the values agree.) Allocation-free.
+  void evaluateNearWithMinima(const RobotModel& model, const RobotData& data, double cutoff);
 
   int size() const { return static_cast<int>(pairs_.size()); }
   const ClearancePair& pair(int i) const { return pairs_[static_cast<std::size_t>(i)]; }
@@ -94,6 +103,7 @@ class ClearanceQuery {
   std::vector<int> sphere_pair_count_;
   std::vector<SphereGroup> groups_;
   std::vector<char> group_far_;          ///< [group × (obstacles + 1)]: skipped against that target
+  std::vector<double> group_bound_;      ///< [group × (obstacles + 1)]: centre's lower bound there
   int tool_link_ = 0;
   int argmin_ = -1;
 };

@@ -100,6 +100,10 @@ class NavigationFunction {
   /// (ClearanceQuery::evaluateNear), which leaves every factor and so the field bit for
   /// bit as it is, while min_clearance then covers only the evaluated pairs (+inf if
   /// none was within reach) and clearances() reports +inf for the skipped ones.
+  /// Without it the field is the same and the clearances' minima (min_clearance,
+  /// clearances().minValue(kind), argmin) are those of a full ClearanceQuery::evaluate,
+  /// found at about evaluateNear's cost (ClearanceQuery::evaluateNearWithMinima); a pair
+  /// that cannot be a minimum may then report +inf.
   const NavigationEvaluation& evaluate(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
                                        const Eigen::Ref<const Eigen::VectorXd>& q_d,
                                        const Eigen::Ref<const Eigen::VectorXd>& qd_d, bool field_only = false);
