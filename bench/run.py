@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """surfctl benchmark driver: one table, measured in one run on this machine.
 
-    python bench/run.py [--build-dir build/bench] [--repetitions 10] [--no-peers]
+    python bench/run.py [--build-dir build/bench] [--repetitions 10] [--no-peers] [--quick] [--json FILE]
 
 It builds the Google Benchmark binaries (bench/*.cpp) and the C++ paper example, runs
 them (JSON output), times the paper scenario end to end from C++ and from Python, the
@@ -10,11 +10,20 @@ into the running interpreter — the peers Pinocchio (`pin`: rnea, crba,
 computeJointJacobians on the same URDF) and MuJoCo (`mujoco`: mj_step of the same arm
 compiled from the URDF, with the ellipsoid and a tip sphere in contact). A peer that is
 not available is skipped with a message. Needs surfctl installed (`pip install .`).
+
+Each peer is measured in a fresh interpreter (`run.py --peer NAME`, which prints its rows
+as JSON): a wheel installed a moment ago by this run — `pin` puts Pinocchio on the path
+through a `.pth` file — is importable only in an interpreter started after the install.
+`--quick` (under 3 minutes on a 2-core machine once built) takes 3 repetitions of short
+Google Benchmark runs and shorter peer batches. `--json FILE` writes the table as JSON too
+(rows with what / measured / ours_us / peer_us, plus the machine, its load and the time).
 """
 from __future__ import annotations
 
 import argparse
+import datetime
 import json
+import os
 import re
 import subprocess
 import sys
@@ -38,9 +47,12 @@ def build(build_dir: Path) -> None:
                     "bench_plant", "example_02_paper_scenario"], check=True, stdout=subprocess.DEVNULL)
 
 
-def google_benchmark(exe: Path, repetitions: int) -> dict:
-    out = subprocess.run([str(exe), "--benchmark_format=json", f"--benchmark_repetitions={repetitions}",
-                          "--benchmark_report_aggregates_only=true"], check=True, capture_output=True, text=True)
+def google_benchmark(exe: Path, repetitions: int, min_time: str | None) -> dict:
+    cmd = [str(exe), "--benchmark_format=json", f"--benchmark_repetitions={repetitions}",
+           "--benchmark_report_aggregates_only=true"]
+    if min_time is not None:
+        cmd.append(f"--benchmark_min_time={min_time}")
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True)
     rows = {}
     for b in json.loads(out.stdout)["benchmarks"]:
         if b.get("aggregate_name") == "median":
@@ -49,28 +61,51 @@ def google_benchmark(exe: Path, repetitions: int) -> dict:
     return rows
 
 
+BATCH_SCALE = 1.0  # --quick makes the peers' timing batches shorter
+
+
 def time_us(fn, number=2000, repeat=7) -> float:
     """Median over `repeat` batches of the mean time of one call, in µs."""
+    number = max(1, int(number * BATCH_SCALE))
     return float(np.median(timeit.repeat(fn, number=number, repeat=repeat)) / number * 1e6)
 
 
-def ensure(package: str, module: str):
-    try:
-        return __import__(module)
-    except ImportError:
-        print(f"  installing {package} from PyPI for the peer comparison ...", file=sys.stderr)
-        r = subprocess.run([sys.executable, "-m", "pip", "install", "-q", package], capture_output=True, text=True)
-        if r.returncode != 0:
-            print(f"  skipped: pip could not install {package}: {r.stderr.strip().splitlines()[-1:]}",
-                  file=sys.stderr)
-            return None
-        return __import__(module)
+def importable(module: str) -> bool:
+    """Whether a *new* interpreter can import `module` (a .pth installed by this run counts)."""
+    return subprocess.run([sys.executable, "-c", f"import {module}"], capture_output=True).returncode == 0
 
 
-def pinocchio_peer(urdf: str, ours: dict) -> list:
-    pin = ensure("pin", "pinocchio")
-    if pin is None:
-        return [("Pinocchio", "skipped: `pin` not installable here", None, None)]
+def ensure(package: str, module: str) -> bool:
+    if importable(module):
+        return True
+    print(f"  installing {package} from PyPI for the peer comparison ...", file=sys.stderr)
+    r = subprocess.run([sys.executable, "-m", "pip", "install", "-q", package], capture_output=True, text=True)
+    if r.returncode != 0:
+        print(f"  skipped: pip could not install {package}: {r.stderr.strip().splitlines()[-1:]}", file=sys.stderr)
+        return False
+    return importable(module)
+
+
+PEERS = {"pinocchio": ("pin", "pinocchio"), "mujoco": ("mujoco", "mujoco")}
+
+
+def peer_rows(name: str, ours: dict, quick: bool) -> list:
+    """Install the peer if needed, then measure it in a fresh interpreter; rows with our ratios."""
+    package, module = PEERS[name]
+    if not ensure(package, module):
+        return [(name, f"skipped: `{package}` not installable here", None, None)]
+    cmd = [sys.executable, str(Path(__file__).resolve()), "--peer", name] + (["--quick"] if quick else [])
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        tail = r.stderr.strip().splitlines()[-1:] or ["no output"]
+        return [(name, f"failed: {tail[0]}", None, None)]
+    return [(what, measured, ours.get(our_key) if our_key else None, peer)
+            for what, measured, our_key, peer in json.loads(r.stdout)]
+
+
+def pinocchio_peer(urdf: str) -> list:
+    import pinocchio as pin
+
     model = pin.buildModelFromUrdf(urdf)
     data = model.createData()
     q = np.zeros(model.nq)
@@ -84,14 +119,13 @@ def pinocchio_peer(urdf: str, ours: dict) -> list:
              lambda: pin.computeJointJacobians(model, data, q), "BM_ToolJacobian"),
     ):
         peer = time_us(fn)
-        rows.append((f"Pinocchio {name}", f"{peer:.2f} µs", ours.get(our_key), peer))
+        rows.append((f"Pinocchio {name}", f"{peer:.2f} µs", our_key, peer))
     return rows
 
 
-def mujoco_peer(urdf: str, ours: dict) -> list:
-    mujoco = ensure("mujoco", "mujoco")
-    if mujoco is None:
-        return [("MuJoCo", "skipped: `mujoco` not installable here", None, None)]
+def mujoco_peer(urdf: str) -> list:
+    import mujoco
+
     # MuJoCo compiles URDF itself; save it as MJCF, then add the paper's ellipsoid, a
     # 5 mm tip sphere 0.1 m beyond the flange, the base placement and 0.5 ms steps.
     with tempfile.TemporaryDirectory() as tmp:
@@ -123,8 +157,7 @@ def mujoco_peer(urdf: str, ours: dict) -> list:
             mujoco.mj_step(model, data)
 
     peer = time_us(period, number=500)
-    return [("MuJoCo 5 × mj_step (0.5 ms) = one period", f"{peer:.1f} µs",
-             ours.get("BM_OdePlantPeriodContact"), peer)]
+    return [("MuJoCo 5 × mj_step (0.5 ms) = one period", f"{peer:.1f} µs", "BM_OdePlantPeriodContact", peer)]
 
 
 def python_rows() -> list:
@@ -160,18 +193,39 @@ def python_rows() -> list:
     return rows
 
 
+def machine() -> dict:
+    cpuinfo = Path("/proc/cpuinfo").read_text().splitlines()
+    cpu = next((line.split(":", 1)[1].strip() for line in cpuinfo if line.startswith("model name")), "unknown CPU")
+    return {"cpu": cpu, "cores": sum(1 for line in cpuinfo if line.startswith("processor")),
+            "load_average": list(os.getloadavg()),
+            "utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S")}
+
+
 def main() -> int:
+    global BATCH_SCALE
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build-dir", default=str(ROOT / "build" / "bench"))
-    parser.add_argument("--repetitions", type=int, default=10)
+    parser.add_argument("--repetitions", type=int, default=None, help="default 10 (3 with --quick)")
     parser.add_argument("--no-peers", action="store_true")
+    parser.add_argument("--quick", action="store_true", help="short runs: under 3 minutes once built")
+    parser.add_argument("--json", type=Path, default=None, help="also write the table to this JSON file")
+    parser.add_argument("--peer", choices=sorted(PEERS), help=argparse.SUPPRESS)  # internal: one peer, JSON rows
     args = parser.parse_args()
+    if args.quick:
+        BATCH_SCALE = 0.25
+    urdf = str(ROOT / "python" / "surfctl" / "data" / "pa10.urdf")
+    if args.peer:
+        rows = pinocchio_peer(urdf) if args.peer == "pinocchio" else mujoco_peer(urdf)
+        print(json.dumps(rows))
+        return 0
+    repetitions = args.repetitions or (3 if args.quick else 10)
+    min_time = "0.05" if args.quick else None
     build_dir = Path(args.build_dir)
     build(build_dir)
 
     ours = {}
     for exe in ("bench_robot_model", "bench_controller", "bench_plant"):
-        ours.update(google_benchmark(build_dir / "bench" / exe, args.repetitions))
+        ours.update(google_benchmark(build_dir / "bench" / exe, repetitions, min_time))
     table = [(name.removeprefix("BM_"), f"{value:.2f} µs", None, None) for name, value in ours.items()]
 
     out = subprocess.run([str(build_dir / "examples" / "example_02_paper_scenario")], capture_output=True, text=True)
@@ -180,17 +234,24 @@ def main() -> int:
                   else "failed", None, None))
     table += python_rows()
     if not args.no_peers:
-        urdf = str(ROOT / "python" / "surfctl" / "data" / "pa10.urdf")
-        table += pinocchio_peer(urdf, ours)
-        table += mujoco_peer(urdf, ours)
+        for name in ("pinocchio", "mujoco"):
+            table += peer_rows(name, ours, args.quick)
 
-    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
-                if line.startswith("model name")), "unknown CPU")
-    print(f"surfctl benchmarks — {cpu}, {len([1 for _ in open('/proc/cpuinfo') if _.startswith('processor')])} cores")
+    info = machine()
+    print(f"surfctl benchmarks — {info['cpu']}, {info['cores']} cores, load average "
+          f"{' '.join(f'{x:.2f}' for x in info['load_average'])}, {info['utc']} UTC")
     print(f"{'what':<62} {'measured':<34} {'surfctl/peer':>12}")
     for name, value, our_us, peer_us in table:
         ratio = f"{our_us / peer_us:.2f}" if our_us is not None and peer_us else ""
         print(f"{name:<62} {value:<34} {ratio:>12}")
+    if args.json is not None:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        rows = [{"what": name, "measured": value, "ours_us": our_us, "peer_us": peer_us,
+                 "ratio": our_us / peer_us if our_us is not None and peer_us else None}
+                for name, value, our_us, peer_us in table]
+        args.json.write_text(json.dumps({"machine": info, "quick": args.quick, "repetitions": repetitions,
+                                         "benchmarks_us": ours, "rows": rows}, indent=1, ensure_ascii=False))
+        print(f"wrote {args.json}")
     return 0
 
 
