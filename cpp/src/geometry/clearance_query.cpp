@@ -65,6 +65,7 @@ ClearanceQuery::ClearanceQuery(const RobotModel& model, const Scene& scene) : sc
   }
   group_far_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0);
   group_bound_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0.0);
+  group_cleared_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0);
   for (const BodySphere& s : scene_.body_spheres) sphere_names_.push_back(s.name.empty() ? "sphere" : s.name);
 }
 
@@ -145,6 +146,7 @@ void ClearanceQuery::evaluatePair(const RobotModel& model, const RobotData& data
 }
 
 void ClearanceQuery::evaluate(const RobotModel& model, const RobotData& data, double cutoff) {
+  std::fill(group_cleared_.begin(), group_cleared_.end(), 0);
   for (std::size_t s = 0; s < scene_.body_spheres.size(); ++s) {
     const BodySphere& b = scene_.body_spheres[s];
     sphere_world_[s] = model.pointPosition(data, b.link, b.center);
@@ -177,6 +179,12 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
     }
     bound[n_targets - 1] = scene_.surface ? scene_.surface->signedDistanceLowerBound(c) : 0.0;
     far[n_targets - 1] = scene_.surface && bound[n_targets - 1] > threshold ? 1 : 0;
+    // A pair left out by the previous call is still +inf, inexact, with a zero gradient:
+    // a group left out against every target again has nothing to write.
+    char* cleared = &group_cleared_[gi * n_targets];
+    bool nothing_to_do = true;
+    for (std::size_t t = 0; t < n_targets; ++t) nothing_to_do = nothing_to_do && far[t] && cleared[t];
+    if (nothing_to_do) continue;
     for (int s = g.first; s < g.first + g.count; ++s) {
       const int first = sphere_first_pair_[static_cast<std::size_t>(s)];
       const int count = sphere_pair_count_[static_cast<std::size_t>(s)];
@@ -186,6 +194,7 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
         const std::size_t target = pr.kind == ClearanceKind::BodySurface ? n_targets - 1
                                                                           : static_cast<std::size_t>(pr.other);
         if (far[target]) {
+          if (cleared[target]) continue;
           values_[i] = std::numeric_limits<double>::infinity();
           exact_[static_cast<std::size_t>(i)] = 0;
           zeroGradient(i);
@@ -199,6 +208,7 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
         evaluatePair(model, data, i, sphere_world_[static_cast<std::size_t>(s)], cutoff, best);
       }
     }
+    for (std::size_t t = 0; t < n_targets; ++t) cleared[t] = far[t];
   }
   const Eigen::Vector3d tip = model.toolPoint(data);
   for (int i = 0; i < size(); ++i) {
@@ -221,6 +231,7 @@ void ClearanceQuery::evaluateNearWithMinima(const RobotModel& model, const Robot
       // Every member's value is ≥ this (1-Lipschitz bound; the margin covers rounding), so
       // a group above the kind's minimum cannot change it.
       if (group_bound_[gi * n_targets + t] - g.radius - 1e-9 > kind_best) continue;
+      group_cleared_[gi * n_targets + t] = 0;  // its pairs get values now
       for (int s = g.first; s < g.first + g.count; ++s) {
         const int first = sphere_first_pair_[static_cast<std::size_t>(s)];
         const int count = sphere_pair_count_[static_cast<std::size_t>(s)];

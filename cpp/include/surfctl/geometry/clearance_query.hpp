@@ -104,6 +104,7 @@ class ClearanceQuery {
   std::vector<SphereGroup> groups_;
   std::vector<char> group_far_;          ///< [group × (obstacles + 1)]: skipped against that target
   std::vector<double> group_bound_;      ///< [group × (obstacles + 1)]: centre's lower bound there
+  std::vector<char> group_cleared_;      ///< [group × (obstacles + 1)]: its pairs there hold +inf, zero gradient
   int tool_link_ = 0;
   int argmin_ = -1;
 };
