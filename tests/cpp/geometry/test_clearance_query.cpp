@@ -108,11 +108,19 @@ TEST(ClearanceQuery, GradientsMatchFiniteDifferences) {
   EXPECT_GT(checked, 100);
 }
 
-TEST(ClearanceQuery, CutoffKeepsTheMinimumExact) {
+/// Two clearance queries on the paper's model and scene, to compare two ways of evaluating.
+struct TwoPaperQueries {
   RobotModel model = buildRobotModel(test::paperSpec());
-  const Scene scene = paperScene(model);
-  ClearanceQuery full(model, scene), cut(model, scene);
-  RobotData data(model);
+  Scene scene = paperScene(model);
+  ClearanceQuery full{model, scene}, other{model, scene};
+  RobotData data{model};
+};
+
+TEST(ClearanceQuery, CutoffKeepsTheMinimumExact) {
+  TwoPaperQueries q;
+  ClearanceQuery &full = q.full, &cut = q.other;
+  RobotModel& model = q.model;
+  RobotData& data = q.data;
   std::mt19937 rng(8);
   for (int trial = 0; trial < 30; ++trial) {
     model.forwardKinematics(data, test::randomConfiguration(model, rng, 0.1));
@@ -133,10 +141,10 @@ TEST(ClearanceQuery, CutoffKeepsTheMinimumExact) {
 TEST(ClearanceQuery, NearWithMinimaGivesTheFullEvaluationsMinima) {
   // The navigation function's nominal evaluation: evaluateNear's culling, with the minima a
   // log reports (of each kind, also beyond the cutoff) exactly as evaluate() gives them.
-  RobotModel model = buildRobotModel(test::paperSpec());
-  const Scene scene = paperScene(model);
-  ClearanceQuery full(model, scene), lazy(model, scene);
-  RobotData data(model);
+  TwoPaperQueries q;
+  ClearanceQuery &full = q.full, &lazy = q.other;
+  RobotModel& model = q.model;
+  RobotData& data = q.data;
   std::mt19937 rng(11);
   int skipped = 0;
   for (int trial = 0; trial < 200; ++trial) {
