@@ -37,6 +37,10 @@ void bind_control(py::module_& m) {
   py::enum_<CrossTerm>(m, "CrossTerm", "STANDARD: -k_V grad V (default); PAPER: the paper's regularized term")
       .value("STANDARD", CrossTerm::Standard)
       .value("PAPER", CrossTerm::Paper);
+  py::enum_<DepthLimit>(m, "DepthLimit", "the bound the force loop's depth may not pass (docs/force.md)")
+      .value("BELT_ZONE", DepthLimit::BeltZone)
+      .value("BODY_CLEARANCE", DepthLimit::BodyClearance)
+      .def_property_readonly("description", [](DepthLimit l) { return std::string(toString(l)); });
   py::enum_<TaskPhase>(m, "TaskPhase")
       .value("APPROACH", TaskPhase::Approach)
       .value("STABILIZE", TaskPhase::Stabilize)
@@ -73,12 +77,14 @@ void bind_control(py::module_& m) {
       .def_readwrite("outlier_gate", &ForceAdaptationParams::outlier_gate, "N")
       .def_readwrite("outlier_periods", &ForceAdaptationParams::outlier_periods)
       .def_readwrite("stiffness_ratio_max", &ForceAdaptationParams::stiffness_ratio_max)
+      .def_readwrite("body_clearance_margin", &ForceAdaptationParams::body_clearance_margin, "m")
       .def("validate", &ForceAdaptationParams::validate)
       .def("copy", [](const ForceAdaptationParams& p) { return ForceAdaptationParams(p); })
       .def("__repr__", [](const py::object& self) {
         return fieldRepr(self, "ForceAdaptationParams",
                          {"enabled", "desired_force", "stiffness", "bandwidth", "max_depth_rate", "depth_margin",
-                          "forgetting_time", "outlier_gate", "outlier_periods", "stiffness_ratio_max"});
+                          "forgetting_time", "outlier_gate", "outlier_periods", "stiffness_ratio_max",
+                          "body_clearance_margin"});
       });
 
   py::class_<DynamicControllerParams> dyn_params(m, "DynamicControllerParams",

@@ -132,6 +132,7 @@ def run_case(name: str, scenario: Optional[Scenario] = None, faults: Optional[Fa
         "velocity_limit_events": kinds.count("velocity_limit"),
         "force_mismatch_events": kinds.count("force_mismatch"),
         "first_force_mismatch_time": next((e["time"] for e in events if e["type"] == "force_mismatch"), None),
+        "force_unreachable": next((e["description"] for e in events if e["type"] == "force_unreachable"), None),
         # The summary's figures are the plant's truth (the log's tool and normal force).
         "track_error_max_second_half": summ["track_error_max_second_half"],
         "stabilize_force_mean": summ["stabilize_force_mean"],
@@ -143,6 +144,7 @@ def run_case(name: str, scenario: Optional[Scenario] = None, faults: Optional[Fa
         "failed_claims": [c["name"] for c in summ["claims"] if c["status"] == "fail"],
         "final_eps_d": float(log.eps_d[-1]) if len(log) else None,
         "final_stiffness_estimate": float(log.stiffness_estimate[-1]) if len(log) else None,
+        "final_stiffness_std_error": float(log.stiffness_std_error[-1]) if len(log) else None,
         "sim_time": float(log.time[-1]) if len(log) else 0.0,
         "wall_time": wall,
     }

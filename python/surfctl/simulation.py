@@ -246,6 +246,9 @@ class Simulation:
         if e.type == T.SATURATION:
             joints = [names[i] for i in range(len(names)) if (e.index >> i) & 1]
             return "saturated: " + (", ".join(joints) if joints else "none")
+        if e.type == T.FORCE_UNREACHABLE:
+            reason = _core.DepthLimit(e.index).description
+            return f"force unreachable: needs ≈ {e.value:.3g} m depth, limit {e.bound:.3g} m ({reason})"
         if e.type == T.COLLISION:
             parts = self._sim.collision_description(e)
             return collision_name(e.index) + (f": {parts}" if parts else "")

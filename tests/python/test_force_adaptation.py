@@ -17,14 +17,14 @@ PAPER = load_scenario("paper")
 # (surface, case) -> (stabilize F, track F) measured with the loop on, N: the regression bound
 # is within 1 % of F_d of these (the spec's bounds are 5 % and 10 %).
 MEASURED = {
-    ("ellipsoid", "stiffness_x5"): (2.0007, 2.0000), ("ellipsoid", "surface_in_1cm"): (2.0002, 2.0002),
-    ("ellipsoid", "surface_out_1cm"): (2.0002, 2.0001),
-    ("sphere", "stiffness_x5"): (2.0010, 2.0000), ("sphere", "surface_in_1cm"): (2.0007, 2.0006),
-    ("sphere", "surface_out_1cm"): (2.0007, 2.0006),
-    ("cylinder", "stiffness_x5"): (2.0007, 2.0000), ("cylinder", "surface_in_1cm"): (2.0007, 2.0005),
-    ("cylinder", "surface_out_1cm"): (2.0007, 2.0005),
-    ("stiff", "stiffness_x5"): (5.0028, 5.0000), ("stiff", "stiffness_x0.2"): (4.9167, 4.9163),
-    ("stiff", "surface_in_1cm"): (5.0010, 5.0004), ("stiff", "surface_out_1cm"): (5.0001, 5.0003),
+    ("ellipsoid", "stiffness_x5"): (2.0012, 2.0000), ("ellipsoid", "surface_in_1cm"): (2.0003, 2.0027),
+    ("ellipsoid", "surface_out_1cm"): (2.0000, 1.9979),
+    ("sphere", "stiffness_x5"): (2.0011, 2.0000), ("sphere", "surface_in_1cm"): (2.0008, 2.0084),
+    ("sphere", "surface_out_1cm"): (2.0006, 1.9939),
+    ("cylinder", "stiffness_x5"): (2.0012, 2.0000), ("cylinder", "surface_in_1cm"): (2.0009, 2.0007),
+    ("cylinder", "surface_out_1cm"): (2.0005, 2.0003),
+    ("stiff", "stiffness_x5"): (5.0026, 5.0000), ("stiff", "stiffness_x0.2"): (4.9167, 4.9153),
+    ("stiff", "surface_in_1cm"): (5.0011, 5.0129), ("stiff", "surface_out_1cm"): (4.9997, 4.9871),
 }
 
 
@@ -33,23 +33,39 @@ def _run(surface, case, adaptive):
     return run_case(f"{surface}/{case}", scenario, CASES[case][1])
 
 
+#: (surface) -> (the depth limit the x0.2 case stops at, m; its reason): 2 N from 20 N/m needs
+#: 10 cm of depth. The ellipsoid's belt zone allows 0.95 rho_m - delta = 4.92 cm (rho_m = b^2/a
+#: = 8.3 cm); on the sphere and the cylinder (rho_m = 0.3 m) the body does: at 5.26 cm link6
+#: is within the 2 cm body clearance margin of the surface (the tool reaches 10 cm beyond the flange).
+UNREACHABLE = {"ellipsoid": (0.95 * 0.25 ** 2 / 0.75 - 0.03, "belt zone"),
+               "sphere": (0.0526, "body clearance"), "cylinder": (0.0526, "body clearance")}
+#: The surface's true stiffness in the stiffness cases, N/m: what K-hat must find (within 5 %).
+TRUE_STIFFNESS = {"stiffness_x5": 5.0, "stiffness_x0.2": 0.2}
+
+
 @pytest.mark.parametrize("surface", [s for s in SURFACES])
 @pytest.mark.parametrize("case", FORCE_CASES)
 def test_the_force_loop_brings_the_force_to_fd(surface, case):
-    if case == "stiffness_x0.2" and surface in ("sphere", "cylinder"):
-        # 2 N from 20 N/m is 10 cm of depth: as deep as the tool reaches beyond the flange
-        # (tool_offset 10 cm), so the arm's body meets the surface. Not achieved (docs/force.md §6).
-        pytest.xfail("10 cm of depth for F_d on a 20 N/m surface: beyond the tool's reach")
     r = _run(surface, case, True)
-    F_d = SURFACES[surface](PAPER).task.desired_force
+    scenario = SURFACES[surface](PAPER)
+    F_d = scenario.task.desired_force
     assert r["finished"] and not r["stopped"], r["stop_reason"]
-    if surface == "ellipsoid" and case == "stiffness_x0.2":
-        # 2 N from 20 N/m needs 10 cm of depth; the belt zone allows 0.95 ρ_m − δ = 4.9 cm on
-        # this ellipsoid (ρ_m = b²/a = 8.3 cm). The loop stops at the bound and says so.
-        assert r["final_eps_d"] == pytest.approx(0.95 * 0.25 ** 2 / 0.75 - 0.03, abs=1e-9)
+    assert r["collisions"] == 0
+    if case in TRUE_STIFFNESS:
+        K = TRUE_STIFFNESS[case] * scenario.surface.stiffness
+        assert r["final_stiffness_estimate"] == pytest.approx(K, rel=0.05)
+    if case == "stiffness_x0.2" and surface in UNREACHABLE:
+        # F_d is out of reach: the run says so by number, stops the depth at the limit (the
+        # body keeps its clearance margin to the surface), and the force claims fail.
+        limit, reason = UNREACHABLE[surface]
+        assert r["final_eps_d"] == pytest.approx(limit, abs=5e-4)
+        assert r["force_unreachable"].startswith("force unreachable: needs ≈ 0.1 m depth, limit ")
+        assert f"limit {limit:.3g} m ({reason}" in r["force_unreachable"]
         assert r["stabilize_force_mean"] == pytest.approx(20.0 * r["final_eps_d"], rel=0.03)
         assert r["failed_claims"] == ["stabilize_force_mean", "track_force_mean"]
+        assert r["min_clearance"] >= 0.0199
         return
+    assert r["force_unreachable"] is None
     assert r["passed"], r["failed_claims"]
     assert abs(r["stabilize_force_mean"] - F_d) <= 0.05 * F_d
     assert abs(r["track_force_mean"] - F_d) <= 0.10 * F_d

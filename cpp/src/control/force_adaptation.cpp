@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -10,22 +11,25 @@ namespace surfctl {
 
 namespace {
 
-// The RLS covariance (of θ in N², per unit measurement variance): the start lets the
-// first samples of the landing outweigh the told K_e; the cap stops the windup of a
-// regressor that stays constant while the tool holds its depth.
-constexpr double kInitialCovariance = 100.0;
-constexpr double kMaxCovarianceTrace = 1000.0;
 // A sample is a contact sample when its force is above this fraction of F_d.
 constexpr double kContactFraction = 0.1;
 // With no force at all, the depth still grows once the tool has reached this fraction of
 // it by the model (a surface further away than believed).
 constexpr double kReachedFraction = 0.8;
-// K and b are told apart only by samples at different depths: the full update waits until
-// the depth has moved this far from the last one (m). In between, while the tool holds its
-// depth, only the intercept follows the force (time constant kInterceptTime, s), so that a
-// held depth cannot drag K̂ along the direction the data do not see.
-constexpr double kExcitationStep = 2e-4;
-constexpr double kInterceptTime = 0.1;
+// The fit's slope is trusted when its standard error is at most this fraction of it, and
+// the depth and its rate explain at least kTrustedExplained of the force's variance in the
+// window. The second test catches closed-loop data that are precise but say nothing: on a
+// surface whose offset along the normal changes along the path, the loop holds f at F_d
+// while ε⊥ moves by the offset's change, and the fitted slope goes to 0 with a small error.
+constexpr double kTrustedRelativeError = 0.1;
+constexpr double kTrustedExplained = 0.8;
+// N: the residual's floor in the standard error, a force sensor's resolution. Without it a
+// noise-free contact would make a fit over a few micrometres of depth look exact.
+constexpr double kForceResolution = 0.05;
+// The unreachable flag: the force short of F_d by more than this fraction (the settling
+// band of the summary's force_settling_time) with ε_d on its bound, for kReachTime s.
+constexpr double kReachBand = 0.05;
+constexpr double kReachTime = 0.25;
 
 void requireFinitePositive(const char* field, double v) {
   if (!std::isfinite(v) || v <= 0.0) {
@@ -35,6 +39,14 @@ void requireFinitePositive(const char* field, double v) {
 }
 
 }  // namespace
+
+const char* toString(DepthLimit limit) {
+  switch (limit) {
+    case DepthLimit::BeltZone: return "belt zone: eps_d + delta <= depth_margin * rho_m";
+    case DepthLimit::BodyClearance: return "body clearance: a link other than the tool would near the surface";
+  }
+  return "unknown";
+}
 
 void ForceAdaptationParams::validate() const {
   if (!enabled) return;
@@ -51,6 +63,10 @@ void ForceAdaptationParams::validate() const {
   if (outlier_periods < 0) {
     throw std::invalid_argument("ForceAdaptationParams: outlier_periods = " + std::to_string(outlier_periods) +
                                 ", expected >= 0");
+  }
+  if (!std::isfinite(body_clearance_margin) || body_clearance_margin < 0.0) {
+    throw std::invalid_argument("ForceAdaptationParams: body_clearance_margin = " + formatNumber(body_clearance_margin) +
+                                ", expected a finite value >= 0");
   }
   if (!std::isfinite(stiffness_ratio_max) || stiffness_ratio_max < 1.0) {
     throw std::invalid_argument("ForceAdaptationParams: stiffness_ratio_max = " + formatNumber(stiffness_ratio_max) +
@@ -77,65 +93,113 @@ ForceAdaptation::ForceAdaptation(const ForceAdaptationParams& params, double eps
 }
 
 void ForceAdaptation::reset() {
-  theta_ << params_.stiffness * eps_d0_, 0.0;
-  P_ = kInitialCovariance * Eigen::Matrix2d::Identity();
-  have_sample_ = have_excitation_ = false;
-  last_excited_ = 0.0;
+  body_limit_ = std::numeric_limits<double>::infinity();
+  weight_ = 0.0;
+  mean_.setZero();
+  comoment_.setZero();
+  last_penetration_ = depth_rate_ = 0.0;
+  have_penetration_ = false;
+  have_sample_ = false;
   outlier_count_ = 0;
+  reach_time_ = 0.0;
   state_ = ForceAdaptationState{};
   state_.eps_d = eps_d0_;
   state_.stiffness = params_.stiffness;
+  state_.stiffness_std_error = std::numeric_limits<double>::infinity();
+  state_.depth_limit = eps_max_;
+  state_.needed_depth = eps_d0_;
 }
 
 void ForceAdaptation::estimate(double penetration, double force) {
-  const Eigen::Vector2d phi(penetration / eps_d0_, 1.0);
-  if (have_excitation_ && std::abs(penetration - last_excited_) < kExcitationStep) {
-    theta_[1] += std::min(period_ / kInterceptTime, 1.0) * (force - phi.dot(theta_));
-    state_.offset = theta_[1];
+  // Weighted (West) update of the window: the old weights shrink by λ, the new sample has 1.
+  const double weight = lambda_ * weight_ + 1.0;
+  const Eigen::Vector3d d = Eigen::Vector3d(penetration, depth_rate_, force) - mean_;
+  comoment_ = lambda_ * comoment_ + (lambda_ * weight_ / weight) * (d * d.transpose());
+  mean_ += d / weight;
+  weight_ = weight;
+  ForceAdaptationState& s = state_;
+  // The slope and damping of the fit: C θ = r, C the co-moments of (ε⊥, ε̇⊥), r theirs with f.
+  const Eigen::Matrix2d C = comoment_.topLeftCorner<2, 2>();
+  const Eigen::Vector2d r = comoment_.block<2, 1>(0, 2);
+  const double det = C(0, 0) * C(1, 1) - C(0, 1) * C(0, 1);
+  Eigen::Vector2d theta = Eigen::Vector2d::Zero();
+  if (det > 1e-12 * C(0, 0) * C(1, 1) && C(0, 0) > 0.0) {
+    theta = Eigen::Vector2d(C(1, 1) * r[0] - C(0, 1) * r[1], C(0, 0) * r[1] - C(0, 1) * r[0]) / det;
+    s.stiffness_fit = theta[0];
+    const double residual = std::max(comoment_(2, 2) - theta.dot(r), 0.0);
+    s.stiffness_std_error = std::max(std::sqrt(residual / weight_), kForceResolution) * std::sqrt(C(1, 1) / det);
+    s.force_explained = comoment_(2, 2) > 0.0 ? 1.0 - residual / comoment_(2, 2) : 0.0;
+  } else {
+    s.stiffness_fit = 0.0;
+    s.stiffness_std_error = std::numeric_limits<double>::infinity();
+    s.force_explained = 0.0;
+  }
+  s.stiffness_trusted = s.stiffness_fit > 0.0 && s.stiffness_std_error <= kTrustedRelativeError * s.stiffness_fit &&
+                        s.force_explained >= kTrustedExplained;
+  if (s.stiffness_trusted) {
+    s.stiffness = s.stiffness_fit;
+    s.damping = theta[1];
+  }
+  // The static answer passes through the window's mean point with the slope in use, so at a
+  // held depth (where the mean rate is 0) the prediction is right whatever the slope.
+  s.offset = mean_[2] - s.stiffness * mean_[0] - s.damping * mean_[1];
+}
+
+void ForceAdaptation::checkReach(bool short_of_fd) {
+  if (short_of_fd == state_.unreachable) {
+    reach_time_ = 0.0;
     return;
   }
-  have_excitation_ = true;
-  last_excited_ = penetration;
-  const Eigen::Vector2d Pphi = P_ * phi;
-  const double denom = lambda_ + phi.dot(Pphi);
-  const Eigen::Vector2d gain = Pphi / denom;
-  theta_ += gain * (force - phi.dot(theta_));
-  P_ = (P_ - gain * Pphi.transpose()) / lambda_;
-  P_ = 0.5 * (P_ + P_.transpose());
-  const double trace = P_.trace();
-  if (trace > kMaxCovarianceTrace) P_ *= kMaxCovarianceTrace / trace;
-  state_.stiffness = theta_[0] / eps_d0_;
-  state_.offset = theta_[1];
+  reach_time_ += period_;
+  if (reach_time_ >= kReachTime - 1e-12) {
+    state_.unreachable = short_of_fd;
+    reach_time_ = 0.0;
+  }
 }
 
 const ForceAdaptationState& ForceAdaptation::update(double penetration, double normal_force, bool sensor_valid) {
-  state_.sample_used = false;
-  if (!params_.enabled || !sensor_valid || !std::isfinite(normal_force) || !std::isfinite(penetration)) {
-    return state_;  // frozen: nothing trustworthy this period
+  ForceAdaptationState& s = state_;
+  s.sample_used = false;
+  if (std::isfinite(penetration)) {  // the depth's rate for the damping term, whatever the force reads
+    depth_rate_ = have_penetration_ ? (penetration - last_penetration_) / period_ : 0.0;
+    last_penetration_ = penetration;
+    have_penetration_ = true;
   }
-  if (have_sample_ && std::abs(normal_force - state_.force) > params_.outlier_gate) {
-    if (++outlier_count_ <= params_.outlier_periods) return state_;  // a spike, held back
+  if (!params_.enabled || !sensor_valid || !std::isfinite(normal_force) || !std::isfinite(penetration)) {
+    return s;  // frozen: nothing trustworthy this period
+  }
+  if (have_sample_ && std::abs(normal_force - s.force) > params_.outlier_gate) {
+    if (++outlier_count_ <= params_.outlier_periods) return s;  // a spike, held back
   }
   outlier_count_ = 0;
   have_sample_ = true;
-  state_.force = normal_force;
-  state_.sample_used = true;
+  s.force = normal_force;
+  s.sample_used = true;
+  // The bound of this period: a body that nears the surface pulls it in at once (safety
+  // first; the clearance, and so the bound, changes continuously with q).
+  s.limit = body_limit_ < eps_max_ ? DepthLimit::BodyClearance : DepthLimit::BeltZone;
+  s.depth_limit = std::max(std::min(body_limit_, eps_max_), 0.0);
   const double F_d = params_.desired_force;
   const bool in_contact = normal_force > kContactFraction * F_d;
   if (in_contact) estimate(penetration, normal_force);
-  if (!in_contact && penetration < kReachedFraction * state_.eps_d) return state_;  // not landed yet
+  if (!in_contact && penetration < kReachedFraction * s.eps_d) {  // not landed yet
+    s.eps_d = std::min(s.eps_d, s.depth_limit);
+    return s;
+  }
   const double K = params_.stiffness, r = params_.stiffness_ratio_max;
-  const double K_gain = std::min(std::max(state_.stiffness, K / r), K * r);
+  const double K_gain = std::min(std::max(s.stiffness, K / r), K * r);
   const double rate = std::min(std::max(params_.bandwidth * (F_d - normal_force) / K_gain, -params_.max_depth_rate),
                                params_.max_depth_rate);
-  const double eps = state_.eps_d + period_ * rate;
-  state_.eps_d = std::min(std::max(eps, 0.0), eps_max_);
-  state_.saturated = state_.eps_d != eps;
-  return state_;
+  const double eps = s.eps_d + period_ * rate;
+  s.eps_d = std::min(std::max(eps, 0.0), s.depth_limit);
+  s.saturated = s.eps_d != eps;
+  if (in_contact) s.needed_depth = s.eps_d + (F_d - normal_force) / K_gain;
+  checkReach(eps > s.depth_limit && F_d - normal_force > kReachBand * F_d);
+  return s;
 }
 
 double ForceAdaptation::predictedForce(double penetration) const {
-  return std::max(theta_[0] * penetration / eps_d0_ + theta_[1], 0.0);
+  return std::max(state_.stiffness * penetration + state_.offset, 0.0);
 }
 
 }  // namespace surfctl

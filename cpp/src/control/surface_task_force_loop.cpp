@@ -4,6 +4,8 @@
 #include "surfctl/control/surface_task_controller.hpp"
 
 #include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
 
 namespace surfctl {
 
@@ -14,6 +16,32 @@ namespace {
 constexpr int kShiftIterations = 3;
 }  // namespace
 
+double SurfaceTaskController::bodyDepthLimit(const Eigen::Ref<const Eigen::VectorXd>& q, double penetration,
+                                            const Eigen::Vector3d& normal) {
+  // The body-to-surface clearances of the navigation function's last evaluation (one period
+  // old; pairs beyond its influence distance are +inf, and so is the bound then). Pressing
+  // deeper by Δ moves q by J_v⁺ (−N) Δ, so a clearance c falls by s Δ, s = ∇_q c · J_v⁺ N;
+  // s is taken ≥ 1 (a body that moves with the tool): the bound converges to the
+  // clearance margin from above without relying on a small s.
+  const ClearanceQuery& cq = dyn_.kinematic().navigation().clearances();
+  int nearest = -1;
+  for (int i = 0; i < cq.size(); ++i) {
+    if (cq.pair(i).kind == ClearanceKind::BodySurface && (nearest < 0 || cq.value(i) < cq.value(nearest))) nearest = i;
+  }
+  if (nearest < 0 || !std::isfinite(cq.value(nearest))) return std::numeric_limits<double>::infinity();
+  double sensitivity = 1.0;
+  if (cq.exact(nearest)) {
+    model_->forwardKinematics(data_, q);
+    model_->toolJacobian(data_, J6_);
+    Jv_ = J6_.topRows<3>();
+    const Eigen::Matrix3d JJt = Jv_ * Jv_.transpose();
+    const Eigen::Vector3d w = JJt.ldlt().solve(normal);
+    const Eigen::Vector3d Jg = Jv_ * cq.gradient(nearest);
+    sensitivity = std::max(Jg.dot(w), 1.0);
+  }
+  return penetration + (cq.value(nearest) - force_.params().body_clearance_margin) / sensitivity;
+}
+
 void SurfaceTaskController::adaptForce(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& force) {
   TaskDiagnostics& d = diag_;
   const double eps_before = belt_.epsD();
@@ -23,6 +51,7 @@ void SurfaceTaskController::adaptForce(const Eigen::Ref<const Eigen::VectorXd>& 
     // An exact zero is a dropped-out sensor (docs/force.md §3); the loop freezes on it.
     const bool valid = force.allFinite() && !(force.array() == 0.0).all();
     const double f = -force.dot(bs.projection.normal);  // the sensed pressing force along N
+    force_.setBodyDepthLimit(bodyDepthLimit(q, bs.penetration, bs.projection.normal));
     const double eps = force_.update(bs.penetration, f, valid).eps_d;
     if (belt_.setEpsD(eps)) dyn_.kinematic().navigation().setBeltDepth(eps);
   }

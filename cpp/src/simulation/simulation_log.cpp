@@ -56,6 +56,7 @@ void Simulation::logRow(const Period& p) {
     const ForceAdaptation& fa = controller_->forceAdaptation();
     log_.eps_d[k] = fa.enabled() ? fa.state().eps_d : controller_->belt().epsD();
     log_.stiffness_estimate[k] = fa.enabled() ? fa.state().stiffness : options_.ode.stiffness;
+    log_.stiffness_std_error[k] = fa.enabled() ? fa.state().stiffness_std_error : 0.0;
     log_.h[k] = d.h;
     log_.phi[k] = nav.phi;
     log_.V[k] = nav.V;

@@ -25,6 +25,7 @@ const char* toString(SimEventType type) {
     case SimEventType::Saturation: return "saturation";
     case SimEventType::ForceMismatch: return "force_mismatch";
     case SimEventType::ForceMismatchCleared: return "force_mismatch_cleared";
+    case SimEventType::ForceUnreachable: return "force_unreachable";
   }
   return "unknown";
 }

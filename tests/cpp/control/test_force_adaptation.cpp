@@ -26,11 +26,16 @@ ForceAdaptationParams enabledParams(double F_d = 2.0, double K = 100.0) {
 }
 
 // The contact the loop acts on: the inner loop takes the tool to the commanded depth with a
-// 50 ms lag (k1 = 20 1/s), the surface answers K_true (ε⊥ + o) when pressed.
+// 50 ms lag (k1 = 20 1/s), the surface answers K_true (ε⊥ + o) + c ε̇⊥ when pressed.
 struct LaggedContact {
-  double K_true, offset, depth = -0.02;  // the tool starts 2 cm above the surface
-  double force() const { return std::max(K_true * (depth + offset), 0.0); }
-  void follow(double eps_d) { depth += kT / 0.05 * (eps_d - depth); }
+  double K_true, offset, damping = 0.0, depth = -0.02;  // the tool starts 2 cm above the surface
+  double rate = 0.0;
+  double force() const { return depth + offset > 0.0 ? std::max(K_true * (depth + offset) + damping * rate, 0.0) : 0.0; }
+  void follow(double eps_d) { moveBy(kT / 0.05 * (eps_d - depth)); }
+  void moveBy(double step) {
+    depth += step;
+    rate = step / kT;
+  }
 };
 
 double settle(ForceAdaptation& fa, LaggedContact& c, double seconds, double noise_std = 0.0) {
@@ -65,6 +70,109 @@ TEST(ForceAdaptation, EstimatesTheStiffnessFromTheLanding) {
   EXPECT_NEAR(fa.predictedForce(c.depth), c.force(), 0.02);
   // The told K_e (100 N/m) is left far behind: the estimate is what the monitor predicts with.
   EXPECT_GT(std::abs(fa.predictedForce(c.depth) - 100.0 * c.depth), 1.0);
+}
+
+TEST(ForceAdaptation, SeparatesTheDampingFromTheStiffness) {
+  // The paper's c_e = 2 N s/m on a 20 N/m surface: the landing and the loop's ramp at up to
+  // 5 cm/s add 0.1 N of damping force; a fit without the rate would read K̂ ≈ 13 N/m here.
+  ForceAdaptation fa(enabledParams(), 0.02, kDelta, kRho, kT);
+  LaggedContact c{20.0, 0.0, 2.0};
+  settle(fa, c, 4.0);
+  EXPECT_TRUE(fa.state().stiffness_trusted);
+  EXPECT_NEAR(fa.state().stiffness, 20.0, 1.0);
+  EXPECT_NEAR(fa.state().damping, 2.0, 0.5);
+  EXPECT_NEAR(fa.state().eps_d, 0.1, 1e-3);
+}
+
+TEST(ForceAdaptation, TrustsTheStiffnessOnlyWhenTheDepthHasMoved) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  ForceAdaptationParams p = enabledParams();
+  p.bandwidth = 1e-9;  // the depth is driven by the test, not by the loop
+  ForceAdaptation fa(p, 0.02, kDelta, kRho, kT);
+  LaggedContact c{60.0, 0.0, 2.0, 0.02};
+  const auto run = [&](double seconds, double rate) {
+    for (int k = 0; k < static_cast<int>(seconds / kT); ++k) {
+      c.moveBy(rate * kT + 2e-6 * gauss(rng));  // micrometres of jitter: no information
+      fa.update(c.depth, c.force() + 0.1 * gauss(rng), true);
+    }
+  };
+  // A held depth with σ_F = 0.1 N: the slope is not determined; the told K_e stays in use,
+  // and the prediction is still right at the held depth (b̂ follows the mean force).
+  run(3.0, 0.0);
+  EXPECT_FALSE(fa.state().stiffness_trusted);
+  EXPECT_GT(fa.state().stiffness_std_error, 0.1 * std::abs(fa.state().stiffness_fit));
+  EXPECT_EQ(fa.state().stiffness, 100.0);
+  EXPECT_NEAR(fa.predictedForce(c.depth), 60.0 * c.depth, 0.03);
+  // A 2 cm ramp in 1 s informs it: trusted, within 5 %.
+  run(1.0, 0.02);
+  EXPECT_TRUE(fa.state().stiffness_trusted);
+  EXPECT_NEAR(fa.state().stiffness, 60.0, 3.0);
+  EXPECT_LT(fa.state().stiffness_std_error, 3.0);
+  // Held again for 16 s (8 forgetting times): the window forgets the ramp, the fit's standard
+  // error grows as exp(t / 2 t_f) past a tenth of it, and a trusted K̂ is kept instead of the
+  // slope of the noise.
+  run(16.0, 0.0);
+  EXPECT_FALSE(fa.state().stiffness_trusted);
+  EXPECT_GT(fa.state().stiffness_std_error, 6.0);
+  EXPECT_NEAR(fa.state().stiffness, 60.0, 3.0);
+  const double kept = fa.state().stiffness;
+  run(4.0, 0.0);
+  EXPECT_EQ(fa.state().stiffness, kept);
+  EXPECT_NEAR(fa.predictedForce(c.depth), 60.0 * c.depth, 0.03);
+}
+
+TEST(ForceAdaptation, KeepsItsSlopeWhenTheLoopHoldsTheForceOverAMovingOffset) {
+  // A surface whose offset along the normal changes along the path (a moved surface seen
+  // from a curved path): the loop keeps f ≈ F_d while ε⊥ moves by the offset's change, so
+  // the window's slope falls towards 0 with a small standard error. Only the share of the
+  // force variance it explains says it is empty; K̂ stays with the landing's value.
+  ForceAdaptation fa(enabledParams(), 0.02, kDelta, kRho, kT);
+  LaggedContact c{100.0, 0.0, 2.0};
+  settle(fa, c, 3.0);
+  ASSERT_NEAR(fa.state().stiffness, 100.0, 5.0);
+  double slope_min = 1e9;
+  for (int k = 0; k < 4000; ++k) {
+    c.offset = 0.005 * std::sin(2.0 * M_PI * k * kT / 5.0);
+    c.follow(fa.state().eps_d);
+    fa.update(c.depth, c.force(), true);
+    slope_min = std::min(slope_min, fa.state().stiffness_fit);
+  }
+  EXPECT_LT(slope_min, 50.0);  // what an ungated fit would have used
+  EXPECT_NEAR(fa.state().stiffness, 100.0, 10.0);
+  // A first-order loop of pole ω_f lags a ramp of the offset by K max|ȯ| / ω_f = 0.25 N.
+  EXPECT_NEAR(c.force(), 2.0, 0.3);
+}
+
+TEST(ForceAdaptation, SaysByNumberWhenFdIsOutOfReach) {
+  // 2 N from 5 N/m needs 0.4 m; the belt zone allows 0.255 m.
+  ForceAdaptation fa(enabledParams(), 0.02, kDelta, kRho, kT);
+  LaggedContact soft{5.0, 0.0, 2.0};
+  settle(fa, soft, 3.0);
+  EXPECT_FALSE(fa.state().unreachable);  // still on its way down
+  settle(fa, soft, 5.0);
+  EXPECT_TRUE(fa.state().unreachable);
+  EXPECT_EQ(fa.state().limit, DepthLimit::BeltZone);
+  EXPECT_DOUBLE_EQ(fa.state().depth_limit, fa.maxDepth());
+  EXPECT_NEAR(fa.state().needed_depth, 0.4, 0.02);
+  // The body's clearance pulls the bound in at once, below the belt zone's.
+  fa.setBodyDepthLimit(0.05);
+  fa.update(soft.depth, soft.force(), true);
+  EXPECT_EQ(fa.state().limit, DepthLimit::BodyClearance);
+  EXPECT_DOUBLE_EQ(fa.state().eps_d, 0.05);
+  EXPECT_DOUBLE_EQ(fa.state().depth_limit, 0.05);
+  // A limit below zero holds the tool at the surface, never above it.
+  fa.setBodyDepthLimit(-0.01);
+  fa.update(soft.depth, soft.force(), true);
+  EXPECT_EQ(fa.state().eps_d, 0.0);
+  // Reachable (20 N/m needs 0.1 m): settles, never flagged.
+  ForceAdaptation ok(enabledParams(), 0.02, kDelta, kRho, kT);
+  LaggedContact c{20.0, 0.0, 2.0};
+  for (int k = 0; k < 3200; ++k) {
+    c.follow(ok.state().eps_d);
+    EXPECT_FALSE(ok.update(c.depth, c.force(), true).unreachable);
+  }
+  EXPECT_NEAR(c.force(), 2.0, 0.02);
 }
 
 TEST(ForceAdaptation, AveragesSensorNoise) {
@@ -142,6 +250,9 @@ TEST(ForceAdaptation, DisabledDoesNothingAndBadParametersNameTheField) {
   p = enabledParams();
   p.desired_force = std::nan("");
   EXPECT_NE(message(p).find("desired_force"), std::string::npos) << message(p);
+  p = enabledParams();
+  p.body_clearance_margin = -0.01;
+  EXPECT_NE(message(p).find("body_clearance_margin = -0.01"), std::string::npos) << message(p);
   EXPECT_NE(message(enabledParams(), 0.3).find("no room to adapt"), std::string::npos);
 }
 

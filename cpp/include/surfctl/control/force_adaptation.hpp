@@ -3,13 +3,23 @@
 // presses to the fixed depth ε_d = F_d / K_e, so the force is F_d only if the surface has
 // exactly the stiffness K_e and the position the controller was told. This loop adapts the
 // desired depth ε_d (the level the belt zone and γ_B are centred on) from the sensed
-// normal force f, and estimates the surface's answer f ≈ K̂ ε⊥ + b̂ (ε⊥ the penetration by
-// the controller's own surface; b̂ = K o for a surface moved by o along its normal) by
-// recursive least squares with exponential forgetting (a full update each time the depth
-// has moved by 0.2 mm; in between only b̂ follows the force):
+// normal force f, and estimates the surface's answer f ≈ K̂ ε⊥ + ĉ ε̇⊥ + b̂ (ε⊥ the
+// penetration by the controller's own surface, ε̇⊥ its rate by the period's difference;
+// b̂ = K o for a surface moved by o along its normal; the damping term keeps the landing
+// and the loop's own ramps from flattening K̂) by least squares with exponential
+// forgetting, in centred form (the weighted means and co-moments of ε⊥, ε̇⊥ and f):
 //
 //   ε̇_d = clamp(ω_f (F_d − f) / K̂, ±max_depth_rate),   ε_d ∈ [0, ε_max],
-//   ε_max = depth_margin · ρ_m − δ            (so ε_d + δ < ρ_m always holds)
+//   ε_max = min(depth_margin · ρ_m − δ,       (so ε_d + δ < ρ_m always holds)
+//               the body's limit)             (setBodyDepthLimit: no link but the tool enters the surface)
+//
+// K̂ is trusted only when the data determine it: its standard error σ_res sqrt((C⁻¹)₁₁)
+// (C the co-moment matrix of (ε⊥, ε̇⊥), the information; σ_res the fit's residual, floored
+// at a sensor's resolution) is at most a tenth of it, and the fit explains at least 80 % of
+// the force's variance in the window (closed-loop data where the loop held f while ε⊥
+// moved say nothing of K). Otherwise (the depth hardly moved within the forgetting window)
+// the last trusted value — at first the told K_e — is kept, and only b̂ follows the data,
+// through their weighted mean.
 //
 // With the inner loop holding ε⊥ ≈ ε_d + const, f follows ḟ ≈ (K / K̂) ω_f (F_d − f): a first
 // order loop of bandwidth ω_f once K̂ ≈ K, chosen an order of magnitude below the inner
@@ -35,21 +45,44 @@ struct ForceAdaptationParams {
   double bandwidth = 2.5;        ///< ω_f, rad/s: the force loop's pole
   double max_depth_rate = 0.05;  ///< bound on |dε_d/dt|, m/s
   double depth_margin = 0.95;    ///< ε_d + δ ≤ depth_margin · ρ_m, in (0, 1)
-  double forgetting_time = 2.0;  ///< s: RLS forgetting factor λ = exp(−T / forgetting_time)
+  double forgetting_time = 2.0;  ///< s: the fit's forgetting factor λ = exp(−T / forgetting_time)
   double outlier_gate = 1.0;     ///< N: a jump larger than this from the last accepted sample is an outlier
   int outlier_periods = 8;       ///< periods an outlier must persist to be taken as real
   double stiffness_ratio_max = 20.0;  ///< K̂ used for the gain is kept in [K_e / r, r K_e]
+  /// m: the smallest clearance between the surface and any body sphere (every link but the
+  /// tool's) that the depth may leave (the same 2 cm path lifting keeps along the reference).
+  double body_clearance_margin = 0.02;
   /// Throws std::invalid_argument naming the field (only checked when enabled).
   void validate() const;
 };
 
+/// Which bound the depth may not pass: the belt zone's (ε_d + δ ≤ depth_margin · ρ_m) or
+/// the body's (the clearance of the links to the surface).
+enum class DepthLimit { BeltZone, BodyClearance };
+const char* toString(DepthLimit limit);
+
 struct ForceAdaptationState {
   double eps_d = 0.0;             ///< the adapted desired depth, m
-  double stiffness = 0.0;         ///< K̂, N/m
+  double stiffness = 0.0;         ///< K̂ in use, N/m: the last trusted estimate (the told K_e before one)
+  double stiffness_fit = 0.0;     ///< the least-squares slope of the window, trusted or not, N/m
+  /// Its standard error, N/m (+inf until the depth has moved at all): the confidence.
+  double stiffness_std_error = 0.0;
+  /// The share of the window's force variance the fit explains (R², 0 without a fit).
+  double force_explained = 0.0;
+  /// The fit is in use: its standard error ≤ a tenth of it and force_explained ≥ 0.8.
+  bool stiffness_trusted = false;
   double offset = 0.0;            ///< b̂, N (the force at zero model penetration)
+  double damping = 0.0;           ///< ĉ, N s/m, of the last trusted fit (0 before one)
   double force = 0.0;             ///< the last accepted sensed normal force, N
   bool sample_used = false;       ///< this period's sample was accepted
   bool saturated = false;         ///< ε_d sits at a bound (0 or ε_max)
+  double depth_limit = 0.0;       ///< ε_max this period, m
+  DepthLimit limit = DepthLimit::BeltZone;  ///< the bound that sets depth_limit
+  /// m: the depth the estimate says F_d needs, ε_d + (F_d − f) / K̂ (contact samples only).
+  double needed_depth = 0.0;
+  /// F_d is out of reach: ε_d has sat on depth_limit with the force short of F_d by more
+  /// than 5 % for 0.25 s (cleared after 0.25 s otherwise).
+  bool unreachable = false;
 };
 
 class ForceAdaptation {
@@ -60,31 +93,40 @@ class ForceAdaptation {
 
   /// Back to ε_d0 and the told K_e.
   void reset();
+  /// The deepest ε_d the body allows this period (m; +inf: no limit), from the smallest
+  /// body-to-surface clearance (SurfaceTaskController computes it). Allocation-free.
+  void setBodyDepthLimit(double limit) noexcept { body_limit_ = limit; }
   /// One control period of a contact phase: `penetration` ε⊥ by the controller's surface
   /// (m, may be < 0 outside it), `normal_force` the sensed f, `sensor_valid` false for a
   /// reading that is exactly zero. Allocation-free, no throw.
   const ForceAdaptationState& update(double penetration, double normal_force, bool sensor_valid);
 
-  /// The estimator's force at penetration ε⊥: K̂ ε⊥ + b̂, never below 0.
+  /// The estimator's static force at penetration ε⊥: K̂ ε⊥ + b̂, never below 0.
   double predictedForce(double penetration) const;
   const ForceAdaptationState& state() const { return state_; }
   const ForceAdaptationParams& params() const { return params_; }
   bool enabled() const { return params_.enabled; }
+  /// The belt zone's bound depth_margin · ρ_m − δ.
   double maxDepth() const { return eps_max_; }
   double nominalDepth() const { return eps_d0_; }
 
  private:
   void estimate(double penetration, double force);
+  void checkReach(bool short_of_fd);
 
   ForceAdaptationParams params_;
   double eps_d0_, eps_max_, period_, lambda_;
-  // RLS on the regressor (ε⊥ / ε_d0, 1): θ = (K ε_d0, b), both in N, so P is well scaled.
-  Eigen::Vector2d theta_ = Eigen::Vector2d::Zero();
-  Eigen::Matrix2d P_ = Eigen::Matrix2d::Identity();
+  double body_limit_ = 0.0;
+  // The exponentially weighted window of contact samples x = (ε⊥, ε̇⊥, f): total weight,
+  // means and centred co-moments Σ w (x − x̄)(x − x̄)ᵀ.
+  double weight_ = 0.0;
+  Eigen::Vector3d mean_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d comoment_ = Eigen::Matrix3d::Zero();
+  double last_penetration_ = 0.0, depth_rate_ = 0.0;
+  bool have_penetration_ = false;
   bool have_sample_ = false;
-  bool have_excitation_ = false;  // a full RLS update happened, at depth last_excited_
-  double last_excited_ = 0.0;
   int outlier_count_ = 0;
+  double reach_time_ = 0.0;  // s the unreachable condition has differed from state_.unreachable
   ForceAdaptationState state_;
 };
 

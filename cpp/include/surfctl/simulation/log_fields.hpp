@@ -26,6 +26,7 @@
   X(force_model_error, double, One, "N", "force monitor: sensed - predicted normal force; 0 outside contact phases") \
   X(eps_d, double, One, "m", "desired depth: F_d/K_e, or the force loop's adapted value (docs/force.md)")          \
   X(stiffness_estimate, double, One, "N/m", "K_e the controller was told, or the force loop's estimate")          \
+  X(stiffness_std_error, double, One, "N/m", "the force loop's standard error of its stiffness fit (+inf: no fit; 0 with the loop off)") \
   X(h, double, One, "m", "belt level of the tip")                                                                    \
   X(penetration, double, One, "m", "depth of the tip in the surface, >= 0")                                          \
   X(normal_force, double, One, "N", "pressing force along the outward surface normal, > 0 when pressing")            \

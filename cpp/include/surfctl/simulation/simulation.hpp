@@ -75,6 +75,9 @@ enum class SimEventType {
   Saturation,           ///< the set of saturated joints changed (index = bitmask of joints, value = count)
   ForceMismatch,        ///< the sensed force left the model's prediction (value = sensed − predicted, N)
   ForceMismatchCleared, ///< it came back within tolerance (value = sensed − predicted, N)
+  /// The force loop cannot reach F_d (ForceAdaptationState::unreachable): value = the depth
+  /// the estimate says F_d needs, bound = the depth limit (m), index = the DepthLimit.
+  ForceUnreachable,
 };
 const char* toString(SimEventType type);
 
@@ -89,6 +92,7 @@ struct SimEvent {
   /// event can name the links (Simulation::collisionDescription).
   int body_sphere = -1;
   int other = -1;
+  double bound = 0.0;  ///< ForceUnreachable: the depth limit, m
 };
 
 /// Column k of every array is logged row k (arrays are dof × capacity etc., column-major, so
@@ -202,6 +206,7 @@ class Simulation {
   Eigen::Vector3d tool_true_ = Eigen::Vector3d::Zero();  // the tool point at q_true_ (sense())
   double force_error_ = 0.0, mismatch_time_ = 0.0;
   bool mismatch_active_ = false;
+  bool force_unreachable_ = false;  // the force loop's last unreachable flag (ForceUnreachable events)
   int max_steps_ = 0;
 };
 
