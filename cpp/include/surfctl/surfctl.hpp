@@ -36,6 +36,8 @@
 #include "surfctl/reference/surface_ik.hpp"
 #include "surfctl/reference/surface_path.hpp"
 #include "surfctl/reference/lead_in_path.hpp"
+#include "surfctl/reference/spline_path.hpp"
+#include "surfctl/reference/surface_route.hpp"
 
 // control
 #include "surfctl/control/contact_speed_bound.hpp"
