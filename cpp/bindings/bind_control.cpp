@@ -41,7 +41,8 @@ void bind_control(py::module_& m) {
       .value("APPROACH", TaskPhase::Approach)
       .value("STABILIZE", TaskPhase::Stabilize)
       .value("TRACK", TaskPhase::Track)
-      .value("DONE", TaskPhase::Done);
+      .value("DONE", TaskPhase::Done)
+      .value("MOVE", TaskPhase::Move);
 
   // ------------------------------------------------------------------ parameters
   py::class_<KinematicControllerParams> kin_params(m, "KinematicControllerParams",
@@ -205,8 +206,19 @@ void bind_control(py::module_& m) {
       .def_property_readonly("dof", &DynamicController::dof);
 
   // ------------------------------------------------------------------ task plan
+  // Trajectories and paths are immutable: the bindings hand out and take copies.
+  py::class_<TaskMove>(m, "TaskMove", "A move in contact: a lifted route, its surface path and the hold at its end.")
+      .def(py::init([](const JointTrajectory& path, const SurfacePath& surface_path, double hold) {
+             return TaskMove{std::make_shared<const JointTrajectory>(path),
+                             std::shared_ptr<const SurfacePath>(surface_path.clone()), hold};
+           }),
+           py::arg("path"), py::arg("surface_path"), py::arg("hold") = 1.0)
+      .def_property_readonly("path", [](const TaskMove& mv) { return JointTrajectory(*mv.path); })
+      .def_property_readonly("surface_path", [](const TaskMove& mv) { return mv.surface_path->clone(); })
+      .def_readwrite("hold", &TaskMove::hold, "s at the route's end")
+      .def_property_readonly("duration", &TaskMove::duration, "the route's duration + hold (s)");
   py::class_<TaskPlan> plan(m, "TaskPlan",
-                            "The task sequence: approach (mode A) -> stabilize at q_target -> track path. "
+                            "The task sequence: approach (mode A) -> stabilize at q_target -> moves -> track path. "
                             "Keyword-constructible.");
   plan.def(py::init([](const py::kwargs& kw) { return kwConstruct<TaskPlan>(kw); }))
       .def_readwrite("q_target", &TaskPlan::q_target, "destination on g' (rad)")
@@ -242,6 +254,8 @@ void bind_control(py::module_& m) {
             }
           },
           "the SurfacePath lifted into `path` (the task-space target of Track), or None")
+      .def_readwrite("moves", &TaskPlan::moves, "moves in contact after the stabilization (a list of TaskMove)")
+      .def_property_readonly("moves_duration", &TaskPlan::movesDuration, "every move with its hold (s)")
       .def_readwrite("track_settle", &TaskPlan::track_settle, "s")
       .def_readwrite("path_laps", &TaskPlan::path_laps, "times the (closed) path is tracked back to back, >= 1")
       .def_property_readonly("track_duration", &TaskPlan::trackDuration, "path_laps x the path's duration (s)")

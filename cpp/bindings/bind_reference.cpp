@@ -18,6 +18,8 @@
 #include "surfctl/geometry/belt_zone.hpp"
 #include "surfctl/reference/joint_trajectory.hpp"
 #include "surfctl/reference/lead_in_path.hpp"
+#include "surfctl/reference/spline_path.hpp"
+#include "surfctl/reference/surface_route.hpp"
 #include "surfctl/reference/path_border.hpp"
 #include "surfctl/reference/path_lifting.hpp"
 #include "surfctl/geometry/scene.hpp"
@@ -299,6 +301,36 @@ void bind_reference(py::module_& m) {
       },
       py::arg("path"), py::arg("from"), py::arg("merge_fraction"),
       "the curve to lift for `path` with the tool at `from`: the path itself, or a LeadInPath onto it");
+
+  // A move in contact: the C² curve through waypoints and the planner around the regions
+  // (spline_path.hpp, surface_route.hpp).
+  py::class_<SplinePath, SurfacePath>(m, "SplinePath", "Natural cubic spline in (s1, s2) through waypoints")
+      .def(py::init([](const std::vector<Eigen::Vector2d>& points) { return SplinePath(points); }),
+           py::arg("waypoints"))
+      .def_property_readonly("waypoints", &SplinePath::waypoints)
+      .def_property_readonly("knots", &SplinePath::knots);
+  py::class_<SurfaceRouteOptions> route_opts(m, "SurfaceRouteOptions",
+                                             "Options of plan_surface_route. Keyword-constructible.");
+  route_opts.def(py::init([](const py::kwargs& kw) { return kwConstruct<SurfaceRouteOptions>(kw); }))
+      .def_readwrite("clearance_margin", &SurfaceRouteOptions::clearance_margin, "m")
+      .def_readwrite("inflation", &SurfaceRouteOptions::inflation, "m")
+      .def_readwrite("cells", &SurfaceRouteOptions::cells)
+      .def_readwrite("check_samples", &SurfaceRouteOptions::check_samples);
+  py::class_<SurfaceRoute>(m, "SurfaceRoute", "A planned move in contact")
+      .def_property_readonly("path", [](const SurfaceRoute& r) { return SplinePath(*r.path); })
+      .def_readonly("grid_nodes", &SurfaceRoute::grid_nodes)
+      .def_readonly("min_clearance", &SurfaceRoute::min_clearance, "m")
+      .def_readonly("min_clearance_what", &SurfaceRoute::min_clearance_what)
+      .def_readonly("length", &SurfaceRoute::length, "m");
+  m.def(
+      "plan_surface_route",
+      [](const Scene& scene, const BeltZone& belt, const py::object& from, const py::object& to,
+         const SurfaceRouteOptions& options) {
+        const Eigen::VectorXd a = vectorArg(from, 2, "from"), b = vectorArg(to, 2, "to");
+        return planSurfaceRoute(scene, belt, Eigen::Vector2d(a[0], a[1]), Eigen::Vector2d(b[0], b[1]), options);
+      },
+      py::arg("scene"), py::arg("belt"), py::arg("from"), py::arg("to"), py::arg("options") = SurfaceRouteOptions(),
+      "a C² route in (s1, s2) from `from` to `to` keeping the tip clear of every region and obstacle");
 
   // ------------------------------------------------------------------ lifting
   py::class_<PathLiftingOptions> lift_opts(m, "PathLiftingOptions", "Options of lift_path. Keyword-constructible.");

@@ -18,7 +18,7 @@ def _int_enum(core_enum) -> type:
     return enum.IntEnum(core_enum.__name__, members, module=__name__)
 
 
-#: log.phase: APPROACH, STABILIZE, TRACK, DONE.
+#: log.phase: APPROACH, STABILIZE, TRACK, DONE, MOVE (4: the moves in contact, between STABILIZE and TRACK).
 TaskPhase = _int_enum(_core.TaskPhase)
 #: log.mode: A (free space), B (in the belt zone).
 NavigationMode = _int_enum(_core.NavigationMode)
@@ -35,7 +35,7 @@ _COLLISION_NAMES = {
 
 
 def phase_name(value: int) -> str:
-    """"approach", "stabilize", "track", "done"; the number itself for a value that is no phase."""
+    """"approach", "stabilize", "track", "done", "move"; the number itself for a value that is no phase."""
     try:
         return TaskPhase(int(value)).name.lower()
     except ValueError:

@@ -80,7 +80,7 @@ def test_enums_mirror_the_core():
     for mirror, core in ((TaskPhase, _core.TaskPhase), (NavigationMode, _core.NavigationMode),
                          (PlantEventType, _core.PlantEventType)):
         assert {m.name: int(m) for m in mirror} == {n: int(v) for n, v in core.__members__.items()}
-    assert [phase_name(p) for p in TaskPhase] == ["approach", "stabilize", "track", "done"]
+    assert [phase_name(p) for p in TaskPhase] == ["approach", "stabilize", "track", "done", "move"]
     assert phase_name(9) == "9"
     assert all(collision_name(k) != str(int(k)) for k in PlantEventType)  # every kind has a name
 

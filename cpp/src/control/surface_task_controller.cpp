@@ -16,6 +16,7 @@ const char* toString(TaskPhase phase) {
     case TaskPhase::Stabilize: return "stabilize";
     case TaskPhase::Track: return "track";
     case TaskPhase::Done: return "done";
+    case TaskPhase::Move: return "move";
   }
   return "unknown";
 }
@@ -38,6 +39,26 @@ void TaskPlan::validate(int dof) const {
     throw std::invalid_argument("TaskPlan: track_settle = " + formatNumber(track_settle) +
                                 ", expected a finite value >= 0");
   }
+  for (std::size_t k = 0; k < moves.size(); ++k) {
+    const TaskMove& m = moves[k];
+    const std::string field = "TaskPlan: moves[" + std::to_string(k) + "]";
+    if (!m.path || !m.surface_path) throw std::invalid_argument(field + " needs both path and surface_path");
+    if (m.path->dof() != dof) {
+      throw std::invalid_argument(field + ".path has " + std::to_string(m.path->dof()) + " joints; expected " +
+                                  std::to_string(dof));
+    }
+    if (!std::isfinite(m.hold) || m.hold < 0.0) {
+      throw std::invalid_argument(field + ".hold = " + formatNumber(m.hold) + ", expected a finite value >= 0");
+    }
+    // Each move starts at rest where the stage before it ended.
+    const Eigen::VectorXd before = k == 0 ? q_target : moves[k - 1].path->positions().rightCols<1>().eval();
+    const double gap = (m.path->positions().col(0) - before).norm();
+    if (gap > 1e-6) {
+      throw std::invalid_argument(field + " starts " + formatNumber(gap) + " rad away from where " +
+                                  (k == 0 ? std::string("the stabilization (q_target)") : "moves[" + std::to_string(k - 1) + "]") +
+                                  " ends");
+    }
+  }
   if (path && path->dof() != dof) {
     throw std::invalid_argument("TaskPlan: path has " + std::to_string(path->dof()) + " joints; expected " +
                                 std::to_string(dof));
@@ -48,6 +69,16 @@ void TaskPlan::validate(int dof) const {
 }
 
 double TaskPlan::trackDuration() const { return path ? path_laps * path->duration() : 0.0; }
+
+double TaskPlan::movesDuration() const {
+  double total = 0.0;
+  for (const TaskMove& m : moves) total += m.duration();
+  return total;
+}
+
+Eigen::VectorXd TaskPlan::pathStart() const {
+  return moves.empty() ? q_target : Eigen::VectorXd(moves.back().path->positions().rightCols<1>());
+}
 
 SurfaceTaskController::SurfaceTaskController(const RobotModel& model, const Scene& scene, const BeltZone& belt,
                                              const TaskPlan& task, const DynamicControllerParams& params)
@@ -71,16 +102,20 @@ SurfaceTaskController::SurfaceTaskController(std::shared_ptr<const RobotModel> m
   diag_.qd_d.setZero(n);
   diag_.qdd_d.setZero(n);
   if (task_.path) {
-    // The path must start where the stabilization ends, at rest (docs/design.md §3.1).
+    // The path must start where the stabilization (or the last move) ends, at rest (docs/design.md §3.1).
     Eigen::VectorXd q0(n), qd0(n), qdd0(n);
     task_.path->sample(task_.path->startTime(), q0, qd0, qdd0);
-    if ((q0 - task_.q_target).norm() > 1e-6) {
-      throw std::invalid_argument("TaskPlan: the path starts " + formatNumber((q0 - task_.q_target).norm()) +
-                                  " rad away from q_target; it must start at the stabilization target");
+    const Eigen::VectorXd start = task_.pathStart();
+    if ((q0 - start).norm() > 1e-6) {
+      throw std::invalid_argument("TaskPlan: the path starts " + formatNumber((q0 - start).norm()) + " rad away from " +
+                                  (task_.moves.empty() ? "q_target; it must start at the stabilization target"
+                                                       : "the last move's end; it must start there"));
     }
     const Eigen::MatrixXd& samples = task_.path->positions();
     path_closed_ = (samples.rightCols<1>() - samples.col(0)).norm() <= 1e-9;
   }
+  model_->forwardKinematics(data_, task_.pathStart());
+  const Eigen::Vector3d x_path_start = model_->toolPoint(data_);
   model_->forwardKinematics(data_, task_.q_target);
   x_target_ = model_->toolPoint(data_);
   diag_.x_d = x_target_;
@@ -108,10 +143,10 @@ SurfaceTaskController::SurfaceTaskController(std::shared_ptr<const RobotModel> m
     }
     // A path that starts away from q_target is reached by its lead-in once; a second lap would
     // run the lead-in again (or backwards), away from the path.
-    const double start_gap = (targetOnPath(0.0) - x_target_).norm();
+    const double start_gap = (targetOnPath(0.0) - x_path_start).norm();
     if (start_gap > 1e-5 && task_.path_laps > 1) {
       throw std::invalid_argument("TaskPlan: path_laps = " + std::to_string(task_.path_laps) + " with a path that starts " +
-                                  formatNumber(start_gap) + " m from the tool point at q_target; expected 1 (the " +
+                                  formatNumber(start_gap) + " m from the tool point where it begins; expected 1 (the " +
                                   "lead-in onto the path is run once)");
     }
   }
@@ -124,6 +159,7 @@ void SurfaceTaskController::reset(double t0) {
   diag_.phase = TaskPhase::Approach;
   diag_.mode = NavigationMode::A;
   diag_.approach_timed_out = false;
+  diag_.move = -1;
   phase_start_ = t0;
   if (force_.enabled()) {
     force_.reset();
@@ -186,7 +222,18 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
       }
       break;
     case TaskPhase::Stabilize:
-      if (t - phase_start_ >= task_.stabilize_duration) enter(task_.path ? TaskPhase::Track : TaskPhase::Done);
+      if (t - phase_start_ >= task_.stabilize_duration) {
+        d.move = task_.moves.empty() ? -1 : 0;
+        enter(!task_.moves.empty() ? TaskPhase::Move : task_.path ? TaskPhase::Track : TaskPhase::Done);
+      }
+      break;
+    case TaskPhase::Move:
+      if (t - phase_start_ >= task_.moves[static_cast<std::size_t>(d.move)].duration()) {
+        // The next move (a new Move phase, reported as a change), else the path or the end.
+        const bool more = d.move + 1 < static_cast<int>(task_.moves.size());
+        d.move = more ? d.move + 1 : -1;
+        enter(more ? TaskPhase::Move : task_.path ? TaskPhase::Track : TaskPhase::Done);
+      }
       break;
     case TaskPhase::Track:
       if (t - phase_start_ >= task_.trackDuration() + task_.track_settle) enter(TaskPhase::Done);
@@ -208,6 +255,10 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
     task_.path->sample(task_.path->startTime() + (reversed ? D - local : local), d.q_d, d.qd_d, d.qdd_d);
     if (reversed) d.qd_d = -d.qd_d;  // q(D − s): the velocity flips, the acceleration does not
     trackTarget(pathParameterAt(D > 0.0 ? (reversed ? D - local : local) / D : 1.0));
+  } else if (d.phase == TaskPhase::Move) {
+    moveReference(d.phase_time);
+  } else if (d.phase == TaskPhase::Done && !task_.path && !task_.moves.empty() && !d.approach_timed_out) {
+    holdAfterMoves();
   } else if (d.phase == TaskPhase::Done && task_.path && !d.approach_timed_out) {
     // Hold where the last lap ended: the path's end, or its start after a reversed lap.
     const bool ends_reversed = !path_closed_ && (task_.path_laps % 2 == 0);
@@ -220,6 +271,26 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
     d.x_d = x_target_;
     d.path_u = d.path_progress = 0.0;
   }
+}
+
+void SurfaceTaskController::moveReference(double local) {
+  TaskDiagnostics& d = diag_;
+  const TaskMove& m = task_.moves[static_cast<std::size_t>(d.move)];
+  const double D = m.path->duration();
+  const double at = std::min(local, D);
+  m.path->sample(m.path->startTime() + at, d.q_d, d.qd_d, d.qdd_d);
+  const Eigen::Vector2d s = m.surface_path->params(pathParameterAt(D > 0.0 ? at / D : 1.0));
+  d.x_d = belt_.tipCenterAt(s.x(), s.y(), belt_.delta());
+  d.path_u = d.path_progress = 0.0;  // the path has not begun
+}
+
+void SurfaceTaskController::holdAfterMoves() {
+  TaskDiagnostics& d = diag_;
+  const TaskMove& m = task_.moves.back();
+  m.path->sample(m.path->endTime(), d.q_d, d.qd_d, d.qdd_d);
+  const Eigen::Vector2d s = m.surface_path->params(1.0);
+  d.x_d = belt_.tipCenterAt(s.x(), s.y(), belt_.delta());
+  d.path_u = d.path_progress = 0.0;
 }
 
 const TaskDiagnostics& SurfaceTaskController::step(double t, const Eigen::Ref<const Eigen::VectorXd>& q,

@@ -17,7 +17,7 @@ constexpr int kShiftIterations = 3;
 void SurfaceTaskController::adaptForce(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& force) {
   TaskDiagnostics& d = diag_;
   const double eps_before = belt_.epsD();
-  if (d.phase == TaskPhase::Stabilize || d.phase == TaskPhase::Track) {
+  if (d.phase == TaskPhase::Stabilize || d.phase == TaskPhase::Move || d.phase == TaskPhase::Track) {
     model_->forwardKinematics(data_, q);
     const BeltState bs = belt_.state(model_->toolPoint(data_));
     // An exact zero is a dropped-out sensor (docs/force.md §3); the loop freezes on it.

@@ -82,7 +82,7 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Scene& sce
   const double T = options_.ode.period;
   max_steps_ = options_.max_steps;
   if (max_steps_ == 0) {
-    double total = task.approach_timeout + task.stabilize_duration;
+    double total = task.approach_timeout + task.stabilize_duration + task.movesDuration();
     if (task.path) total += task.trackDuration() + task.track_settle;
     const double steps = std::ceil(total / T) + 2.0;
     if (!(steps < 1e9)) {

@@ -8,7 +8,8 @@ namespace surfctl {
 
 void Simulation::monitorForce(const TaskDiagnostics& diag, const Eigen::Vector3d& measured_tool_point) {
   const ForceMonitorOptions& fm = options_.force_monitor;
-  const bool in_contact_phase = diag.phase == TaskPhase::Stabilize || diag.phase == TaskPhase::Track;
+  const bool in_contact_phase =
+      diag.phase == TaskPhase::Stabilize || diag.phase == TaskPhase::Move || diag.phase == TaskPhase::Track;
   if (!fm.enabled || options_.controller != ControllerKind::Dynamic || !in_contact_phase) {
     force_error_ = 0.0;
     return;

@@ -1,7 +1,7 @@
 #pragma once
 // SurfaceTaskController: the embeddable 400 Hz controller of a whole surface task —
-// approach (mode A) → stabilize at a target on the surface (mode B) → track a path
-// (mode B) — around the DynamicController (torque robots) or the KinematicController
+// approach (mode A) → stabilize at a target on the surface (mode B) → moves in contact to
+// other surface points (mode B) → track a path (mode B) — around the DynamicController (torque robots) or the KinematicController
 // (velocity robots).
 //
 // Real-time contract, in the style of Ruckig's update(input, output): construct once with
@@ -11,6 +11,7 @@
 // returned diagnostics, with the safe torque (gravity held, motion braked).
 #include <Eigen/Core>
 #include <memory>
+#include <vector>
 
 #include "surfctl/control/dynamic_controller.hpp"
 #include "surfctl/control/force_adaptation.hpp"
@@ -19,14 +20,28 @@
 
 namespace surfctl {
 
-enum class TaskPhase { Approach, Stabilize, Track, Done };
+/// The numbers are logged (SimulationLog::phase); Move came later and takes the next one.
+enum class TaskPhase { Approach = 0, Stabilize = 1, Track = 2, Done = 3, Move = 4 };
 const char* toString(TaskPhase phase);
+
+/// A move in contact (docs/navigation.md §4.2): the tool travels along a route on the surface
+/// (planSurfaceRoute) from where the previous stage left it, then holds the route's end.
+struct TaskMove {
+  std::shared_ptr<const JointTrajectory> path;      ///< the lifted route; starts where the last stage ends
+  std::shared_ptr<const SurfacePath> surface_path;  ///< the route in (s1, s2): the task-space target
+  double hold = 1.0;                                ///< s of point stabilization at the route's end (>= 0)
+  double duration() const { return (path ? path->duration() : 0.0) + hold; }
+};
 
 struct TaskPlan {
   Eigen::VectorXd q_target;               ///< destination on g' (e.g. from solveSurfaceTarget)
   double approach_timeout = 30.0;         ///< s to enter the belt zone, else the task fails
   double stabilize_duration = 4.0;        ///< s of point stabilization in mode B
-  std::shared_ptr<const JointTrajectory> path;  ///< tracking reference, starting at q_target (optional)
+  /// Moves in contact after the stabilization, in order (Move phase); each starts where the
+  /// previous one (or q_target) ends.
+  std::vector<TaskMove> moves;
+  /// Tracking reference, starting where the last move ends (or at q_target) (optional).
+  std::shared_ptr<const JointTrajectory> path;
   double track_settle = 1.0;              ///< s after the path's end before Done
   /// The surface path that `path` was lifted from (liftPath, time scaling u(t) = s(t/T) over the
   /// path's duration T). With it, the task-space target of Track is the tip centre on g' at
@@ -40,6 +55,10 @@ struct TaskPlan {
   int path_laps = 1;
   /// Seconds in the Track phase before the settle: path_laps × the path's duration (0 without a path).
   double trackDuration() const;
+  /// Seconds of every move with its hold.
+  double movesDuration() const;
+  /// The configuration the path starts from: the last move's end, or q_target.
+  Eigen::VectorXd pathStart() const;
   void validate(int dof) const;
 };
 
@@ -53,10 +72,11 @@ struct TaskDiagnostics {
   double h = 0.0;              ///< belt level of the tip at this step
   Eigen::VectorXd q_d, qd_d, qdd_d;
   /// The task-space target (world, m): the tool point at q_target during Approach and
-  /// Stabilize; during Track the tip centre on g' at s(u(t)) (TaskPlan::surface_path), the
+  /// Stabilize; during Move the tip centre on g' at the route's point, then its end; during Track the tip centre on g' at s(u(t)) (TaskPlan::surface_path), the
   /// end held in Done.
   Eigen::Vector3d x_d = Eigen::Vector3d::Zero();
   double path_u = 0.0;         ///< the path parameter u(t) of the reference (0 before Track)
+  int move = -1;               ///< the move under way (index into TaskPlan::moves), -1 outside Move
   double path_progress = 0.0;  ///< arc length of g' from u = 0 to path_u over the path's length
   ControlStatus status = ControlStatus::Ok;
 };
@@ -119,6 +139,9 @@ class SurfaceTaskController {
   // read by interpolation per step: allocation-free).
   Eigen::VectorXd arc_;
   void trackTarget(double u);
+  void moveReference(double local);  // the Move phase's q_d and x_d, `local` s into the move
+  /// The configuration and target held after the last move (or q_target when there is none).
+  void holdAfterMoves();
   Eigen::Vector3d targetOnPath(double u) const;
 };
 
