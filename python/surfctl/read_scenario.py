@@ -17,7 +17,7 @@ from . import _format
 from .errors import ScenarioError
 from .read_faults import read_faults, read_force_monitor
 from .spec import (
-    CONTROLLER_TYPES, CROSS_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec,
+    APPROACHES, CONTROLLER_TYPES, CROSS_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec, MoveSpec,
     ObstacleSpec,
     PathSpec, PlantSpec, RegionSpec, RobotSpec, Scenario, SensorSpec, SimulationSpec, SurfaceSpec, TaskSpec,
     check_consistency,
@@ -206,9 +206,30 @@ def _read_path(data: Any, source: Optional[str]) -> PathSpec:
     return PathSpec(**kw)
 
 
+def _read_moves(data: Any, source: Optional[str]) -> Tuple[MoveSpec, ...]:
+    if not isinstance(data, list):
+        raise ScenarioError("task.moves", f"got {type_name(data)}, expected an array of tables ([[task.moves]])",
+                            source)
+    out = []
+    d = MoveSpec()
+    for i, item in enumerate(data):
+        path = f"task.moves[{i}]"
+        t = Table(path, item, source, ("to_s1s2", "hold", "alpha", "clearance_margin"))
+        to = t.need("to_s1s2", vector, 2)
+        hold = t.get("hold", non_negative, d.hold)
+        alpha = t.get("alpha", positive, d.alpha)
+        margin = t.get("clearance_margin", non_negative, d.clearance_margin)
+        if hold > 3600.0:
+            raise ScenarioError(f"{path}.hold", f"got {_format.number(hold)} s, expected at most 3600 s", source)
+        check_interval(f"{path}.alpha", alpha, source, lambda v: v <= 1.0, "in (0, 1]")
+        out.append(MoveSpec(to_s1s2=to, hold=hold, alpha=alpha, clearance_margin=margin))
+    return tuple(out)
+
+
 def _read_task(data: Any, source: Optional[str]) -> TaskSpec:
     t = Table("task", data, source, ("start_tool_position", "start_joints", "target", "desired_force", "delta",
-                                      "approach_timeout", "stabilize_duration", "track_settle", "path"))
+                                      "approach_timeout", "stabilize_duration", "track_settle", "approach", "moves",
+                                      "path"))
     start_pos = t.get("start_tool_position", vector, None, 3)
     start_q = t.get("start_joints", vector)
     if start_pos is None and start_q is None:
@@ -224,6 +245,8 @@ def _read_task(data: Any, source: Optional[str]) -> TaskSpec:
         approach_timeout=t.get("approach_timeout", positive, d.approach_timeout),
         stabilize_duration=t.get("stabilize_duration", positive, d.stabilize_duration),
         track_settle=t.get("track_settle", non_negative, d.track_settle),
+        approach=t.get("approach", choice, d.approach, APPROACHES),
+        moves=_read_moves(t.data["moves"], source) if t.has("moves") else (),
         path=_read_path(t.data["path"], source) if t.has("path") else PathSpec(type="none"),
     )
 

@@ -25,7 +25,7 @@ from .enums import collision_name, phase_name
 from .errors import ScenarioError
 from .log import CORE_FIELDS, Log, log_arrays
 from .progress import ProgressBar
-from .spec import Scenario
+from .spec import MoveSpec, Scenario
 
 __all__ = ["Simulation", "describe_body_model"]
 
@@ -106,6 +106,12 @@ class Simulation:
                                 f"configuration: {exc}", s.source) from None
         self.q_target = np.array(self.target.q)
         setup_checks.check_reference_setup(self)
+        # The nearest approach's landing and the moves in contact; the path starts where they end.
+        self.landing = None
+        self.moves: List[Dict[str, Any]] = []
+        end_params, end_q = self._plan_moves()
+        if self.landing is not None:
+            self.q_target = np.array(self.landing.q)
 
         self.path = None
         self.lifted = None
@@ -116,13 +122,13 @@ class Simulation:
                 if why:
                     raise ValueError(why)
                 # A path that starts elsewhere is reached by a lead-in: the destination merges onto it.
-                destination = build_destination(s, self.path, np.asarray(self.target.params))
-                setup_checks.check_lead_in_laps(s, self.path, destination, np.asarray(self.target.params))
+                destination = build_destination(s, self.path, end_params)
+                setup_checks.check_lead_in_laps(s, self.path, destination, end_params)
                 if destination is not self.path:
                     why = _core.path_border_problem(self.belt, destination)
                     if why:
                         raise ValueError(f"its lead-in: {why}")
-                self.lifted = _core.lift_path_detailed(self.model, self.scene, self.belt, destination, self.q_target,
+                self.lifted = _core.lift_path_detailed(self.model, self.scene, self.belt, destination, end_q,
                                                        build_lifting_options(s))
             except ScenarioError:
                 raise
@@ -132,6 +138,7 @@ class Simulation:
         self.plan = _core.TaskPlan(q_target=self.q_target, approach_timeout=s.task.approach_timeout,
                                    stabilize_duration=s.task.stabilize_duration, track_settle=s.task.track_settle,
                                    path_laps=s.task.path.laps)
+        self.plan.moves = [_core.TaskMove(m["lifted"].trajectory, m["route"].path, m["hold"]) for m in self.moves]
         if self.lifted is not None:
             self.plan.path = self.lifted.trajectory
             self.plan.surface_path = self.path  # the task-space target of Track
@@ -144,6 +151,51 @@ class Simulation:
         self.setup_time = _time.perf_counter() - t0
         self.wall_time = 0.0
         self._pair_names: Optional[List[str]] = None
+
+    def _plan_moves(self):
+        """task.approach = "nearest" and [[task.moves]] (docs/navigation.md §4.2), as the C++ planMoves: the
+        landing, then every move planned around the regions and lifted from where the last one ended.
+        Returns the (s1, s2) and configuration the path starts from."""
+        s = self.scenario
+        end_params, end_q = np.asarray(self.target.params), self.q_target
+        legs = []
+        if s.task.approach == "nearest":
+            p = np.asarray(self.surface.project(np.asarray(self.model.forward_kinematics(self.q0))[:3, 3]).point)
+            where = f'got "nearest": the surface point nearest the start, {_format.vector(p)}'
+            why = self.belt.border_problem(p)
+            if why:
+                raise ScenarioError("task.approach", f"{where}: {why}", s.source)
+            try:
+                self.landing = _core.solve_surface_target(self.model, self.scene, self.belt, p, seed=self.q0)
+            except (RuntimeError, ValueError) as exc:
+                raise ScenarioError("task.approach", f"{where}, has no feasible configuration: {exc}",
+                                    s.source) from None
+            end_params, end_q = np.asarray(self.landing.params), np.array(self.landing.q)
+            if np.linalg.norm(np.asarray(self.target.params) - end_params) > 1e-9:
+                legs.append(("task.approach", MoveSpec(to_s1s2=tuple(self.target.params),
+                                                       hold=s.task.stabilize_duration)))
+        legs += [(f"task.moves[{i}]", m) for i, m in enumerate(s.task.moves)]
+        for field_name, move in legs:
+            to = np.asarray(move.to_s1s2, dtype=float)
+            what = f"the move from {_format.vector(end_params)} to {_format.vector(to)} "
+            try:
+                route = _core.plan_surface_route(self.scene, self.belt, end_params, to,
+                                                 _core.SurfaceRouteOptions(clearance_margin=move.clearance_margin))
+            except (RuntimeError, ValueError) as exc:
+                raise ScenarioError(field_name, f"{what}cannot be planned: {exc}", s.source) from None
+            try:
+                why = _core.path_border_problem(self.belt, route.path)
+                if why:
+                    raise ValueError(why)
+                opts = _core.PathLiftingOptions(alpha=move.alpha, clearance_margin=move.clearance_margin,
+                                                sample_period=s.plant.period)
+                lifted = _core.lift_path_detailed(self.model, self.scene, self.belt, route.path, end_q, opts)
+            except (RuntimeError, ValueError) as exc:
+                raise ScenarioError(field_name, f"{what}cannot be tracked: {exc}", s.source) from None
+            self.moves.append({"field": field_name, "from": end_params, "to": to, "route": route, "lifted": lifted,
+                               "hold": move.hold})
+            end_params, end_q = to, np.array(lifted.trajectory.q)[-1]
+        return end_params, end_q
 
     # ------------------------------------------------------------------ stepping
     def step(self) -> bool:
@@ -294,6 +346,15 @@ class Simulation:
                      f"{np.array2string(np.asarray(t.tip_target), **np_fmt)} m")
         lines.append(f"  joint margin {t.min_joint_margin:.3f} rad, clearance {t.min_clearance:.3f} m "
                      f"({t.min_clearance_pair}), position error {t.position_error:.2e} m")
+        if self.landing is not None:
+            where = np.array2string(np.asarray(self.landing.params), **np_fmt)
+            lines.append(f"landing (approach = nearest): (s1, s2) = {where}")
+        for m in self.moves:
+            L = m["lifted"]
+            lines.append(f"{m['field']}: move to (s1, s2) = {np.array2string(m['to'], **np_fmt)}, "
+                         f"{len(m['route'].path.waypoints)} waypoints, {L.duration:.2f} s + {m['hold']:.2f} s hold, "
+                         f"tip clearance {m['route'].min_clearance:.3f} m ({m['route'].min_clearance_what}), body "
+                         f"clearance {L.min_clearance:.3f} m ({L.min_clearance_pair})")
         if self.lifted is not None:
             L = self.lifted
             lines.append(f"path: {self.path.describe()}")

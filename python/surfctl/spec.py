@@ -16,9 +16,9 @@ from . import _format
 from .errors import ScenarioError
 
 __all__ = [
-    "Scenario", "RobotSpec", "BodySphereSpec", "SurfaceSpec", "ObstacleSpec", "RegionSpec", "PathSpec", "TaskSpec", "ControllerSpec",
+    "Scenario", "RobotSpec", "BodySphereSpec", "SurfaceSpec", "ObstacleSpec", "RegionSpec", "PathSpec", "MoveSpec", "TaskSpec", "ControllerSpec",
     "PlantSpec", "SensorSpec", "SimulationSpec", "SensorFaultSpec", "PlantMismatchSpec", "PushSpec", "FaultSpec",
-    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS",
+    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS",
     "check_consistency",
 ]
 
@@ -108,6 +108,15 @@ class PathSpec:
 
 
 @dataclass(frozen=True)
+class MoveSpec:
+    """One [[task.moves]] entry: a move in contact to another surface point (docs/navigation.md §4.2)."""
+    to_s1s2: Vec2 = (0.0, 0.0)               #: the surface point, in the surface's (s1, s2); required in a file
+    hold: float = 1.0                        #: s of point stabilization at the end
+    alpha: float = 0.5                       #: |qd_d| <= alpha u_max along the move
+    clearance_margin: float = 0.02           #: m, tip to every region and obstacle along the move
+
+
+@dataclass(frozen=True)
 class TaskSpec:
     target: Vec3                             #: world point, projected onto the surface
     desired_force: float                     #: F_d, N (eps_d = F_d / K_e)
@@ -117,6 +126,8 @@ class TaskSpec:
     approach_timeout: float = 30.0           #: s
     stabilize_duration: float = 4.0          #: s
     track_settle: float = 1.0                #: s
+    approach: str = "direct"                 #: direct | nearest (land nearest the start, then move to the target)
+    moves: Tuple[MoveSpec, ...] = ()         #: after the stabilization, before the path
     path: PathSpec = field(default_factory=PathSpec)
 
 
@@ -297,6 +308,7 @@ class Scenario:
 
 SURFACE_TYPES = ("ellipsoid", "sphere", "plane", "cylinder")
 PATH_TYPES = ("ellipse", "raster", "none")
+APPROACHES = ("direct", "nearest")
 CONTROLLER_TYPES = ("dynamic", "kinematic")
 PLANT_TYPES = ("ode", "double_integrator", "kinematic")
 NAV_FORMS = ("rk", "paper")

@@ -156,6 +156,7 @@ void checkChoices(const ScenarioSpec& s) {
   };
   one_of("surface.type", s.surface.type, {"ellipsoid", "sphere", "plane", "cylinder"});
   one_of("task.path.type", s.task.path.type, {"ellipse", "raster", "none"});
+  one_of("task.approach", s.task.approach, {"direct", "nearest"});
   one_of("controller.type", s.controller.type, {"dynamic", "kinematic"});
   one_of("controller.nav_form", s.controller.nav_form, {"rk", "paper"});
   one_of("controller.cross_term", s.controller.cross_term, {"standard", "paper"});
@@ -506,6 +507,8 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
   }
 
   checkContactResolution(s, model, *surface, target->q);
+  // The nearest approach's landing and the moves in contact; the path starts where they end.
+  PlannedMoves planned = planMoves(s, model, scene, *belt, q0, *target);
 
   std::shared_ptr<const SurfacePath> path;
   std::optional<LiftedPath> lifted;
@@ -514,11 +517,11 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
     try {
       path = buildSurfacePath(s, target->params);
       // A path that starts elsewhere is reached by a lead-in: the destination merges onto it.
-      const std::shared_ptr<const SurfacePath> destination = destinationPath(path, target->params, ps.lead_in);
+      const std::shared_ptr<const SurfacePath> destination = destinationPath(path, planned.end_params, ps.lead_in);
       if (destination != path && ps.laps > 1) {
         fail(s, "task.path.laps", "got " + std::to_string(ps.laps) + " with a path that starts away from the target "
                                   "(its start (s1, s2) = " + vec(path->params(0.0)) + ", the target's " +
-                                  vec(target->params) + "); expected 1 (the lead-in onto the path is run once)");
+                                  vec(planned.end_params) + "); expected 1 (the lead-in onto the path is run once)");
       }
       if (const std::string why = pathBorderProblem(*belt, *path); !why.empty()) throw std::invalid_argument(why);
       if (destination != path) {
@@ -532,7 +535,7 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
       lifting.steps = ps.steps;
       lifting.joint_margin = ps.joint_margin;
       lifting.clearance_margin = ps.clearance_margin;
-      lifted = liftPath(model, scene, *belt, *destination, target->q, lifting);
+      lifted = liftPath(model, scene, *belt, *destination, planned.end_q, lifting);
     } catch (const ScenarioError&) {
       throw;
     } catch (const std::exception& e) {
@@ -541,7 +544,10 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
   }
 
   TaskPlan plan;
-  plan.q_target = target->q;
+  plan.q_target = planned.landing ? planned.landing->q : target->q;
+  for (const PlannedMove& m : planned.moves) {
+    plan.moves.push_back(TaskMove{std::make_shared<JointTrajectory>(m.lifted.trajectory), m.route.path, m.hold});
+  }
   plan.approach_timeout = s.task.approach_timeout;
   plan.stabilize_duration = s.task.stabilize_duration;
   plan.track_settle = s.task.track_settle;
@@ -564,7 +570,7 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
   BodyModel body = buildBodyModel(s, model);
   return BuiltScenario{std::move(model), std::move(scene), std::move(*belt), std::move(plan), std::move(q0),
                        params, options, s.task.desired_force, s, std::move(*target), std::move(body), std::move(start),
-                       std::move(path), std::move(lifted)};
+                       std::move(path), std::move(lifted), std::move(planned.landing), std::move(planned.moves)};
 }
 
 BuiltScenario loadScenario(const std::string& name_or_path) { return buildScenario(readScenario(name_or_path)); }

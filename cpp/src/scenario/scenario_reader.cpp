@@ -254,10 +254,29 @@ PathSpec parsePath(const Context& c, const toml::node* node) {
   return p;
 }
 
+std::vector<MoveSpec> parseMoves(const Context& c, const toml::node* node) {
+  std::vector<MoveSpec> out;
+  const toml::array* a = arrayOfTables(c, "task.moves", node);
+  for (std::size_t i = 0; a && i < a->size(); ++i) {
+    const std::string path = indexed("task.moves", static_cast<int>(i));
+    const Table t(c, path, &(*a)[i], {"to_s1s2", "hold", "alpha", "clearance_margin"});
+    const MoveSpec d;
+    MoveSpec m;
+    m.to_s1s2 = t.vector2Need("to_s1s2");
+    m.hold = t.num("hold", Range::NonNegative, d.hold);
+    m.alpha = t.num("alpha", Range::Positive, d.alpha);
+    m.clearance_margin = t.num("clearance_margin", Range::NonNegative, d.clearance_margin);
+    if (m.hold > 3600.0) c.fail(path + ".hold", "got " + formatNumber(m.hold) + " s, expected at most 3600 s");
+    if (m.alpha > 1.0) c.fail(path + ".alpha", "got " + formatNumber(m.alpha) + ", expected a number in (0, 1]");
+    out.push_back(m);
+  }
+  return out;
+}
+
 TaskSpec parseTask(const Context& c, const toml::node* node) {
   const Table t(c, "task", node,
                 {"start_tool_position", "start_joints", "target", "desired_force", "delta", "approach_timeout",
-                 "stabilize_duration", "track_settle", "path"});
+                 "stabilize_duration", "track_settle", "approach", "moves", "path"});
   TaskSpec s;
   if (t.has("start_tool_position")) s.start_tool_position = t.vector3Need("start_tool_position");
   s.start_joints = t.vectorOpt("start_joints");
@@ -275,6 +294,8 @@ TaskSpec parseTask(const Context& c, const toml::node* node) {
   s.approach_timeout = t.num("approach_timeout", Range::Positive, d.approach_timeout);
   s.stabilize_duration = t.num("stabilize_duration", Range::Positive, d.stabilize_duration);
   s.track_settle = t.num("track_settle", Range::NonNegative, d.track_settle);
+  s.approach = t.choice("approach", d.approach, {"direct", "nearest"});
+  s.moves = parseMoves(c, t.find("moves"));
   if (const toml::node* path = t.find("path")) s.path = parsePath(c, path);
   return s;
 }

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "surfctl/geometry/belt_zone.hpp"
 #include "surfctl/geometry/body_sphere_covering.hpp"
@@ -23,11 +24,33 @@
 #include "surfctl/reference/path_lifting.hpp"
 #include "surfctl/reference/surface_ik.hpp"
 #include "surfctl/reference/surface_path.hpp"
+#include "surfctl/reference/surface_route.hpp"
 #include "surfctl/scenario/scenario_reader.hpp"
 #include "surfctl/scenario/scenario_spec.hpp"
 #include "surfctl/simulation/simulation.hpp"
 
 namespace surfctl {
+
+/// One move in contact as the builder planned it (docs/navigation.md §4.2).
+struct PlannedMove {
+  std::string field;         ///< what the scenario calls it: "task.moves[i]", or "task.approach" (nearest)
+  Eigen::Vector2d from, to;  ///< (s1, s2)
+  SurfaceRoute route;
+  LiftedPath lifted;
+  double hold = 0.0;         ///< s
+};
+
+/// task.approach and [[task.moves]]: the landing of the nearest approach (none for "direct")
+/// and every move, planned around the regions and lifted from where the previous one ended
+/// (the first from `target.q`, or the landing). Errors are ScenarioErrors naming the field.
+struct PlannedMoves {
+  std::optional<SurfaceIkResult> landing;
+  std::vector<PlannedMove> moves;
+  Eigen::Vector2d end_params = Eigen::Vector2d::Zero();  ///< where the last stage leaves the tool: the path starts here
+  Eigen::VectorXd end_q;
+};
+PlannedMoves planMoves(const ScenarioSpec& spec, const RobotModel& model, const Scene& scene, const BeltZone& belt,
+                       const Eigen::VectorXd& q0, const SurfaceIkResult& target);
 
 struct BuiltScenario {
   RobotModel model;
@@ -44,6 +67,10 @@ struct BuiltScenario {
   std::optional<SurfaceIkResult> start;  ///< the IK of task.start_tool_position (none with start_joints)
   std::shared_ptr<const SurfacePath> path;  ///< null without [task.path]
   std::optional<LiftedPath> lifted;         ///< the path lifted to the joint reference plan.path
+  /// task.approach = "nearest": the IK at the surface point nearest the start; plan.q_target = landing.q.
+  std::optional<SurfaceIkResult> landing;
+  /// The moves of plan.moves, planned and lifted (the nearest approach's move to the target first).
+  std::vector<PlannedMove> moves;
 };
 
 /// The longest run whose log may be pre-allocated, in control steps (setup_checks.MAX_RUN_STEPS).

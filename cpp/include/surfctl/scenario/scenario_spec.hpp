@@ -96,6 +96,14 @@ struct PathSpec {
   double lead_in = 0.3;
 };
 
+/// [[task.moves]]: a move in contact to another surface point (docs/navigation.md §4.2).
+struct MoveSpec {
+  Eigen::Vector2d to_s1s2 = Eigen::Vector2d::Zero();  ///< the surface point, in the surface's (s1, s2); required
+  double hold = 1.0;                                  ///< s of point stabilization at the end, >= 0
+  double alpha = 0.5;                                 ///< |qd_d| <= alpha u_max along the move, (0, 1]
+  double clearance_margin = 0.02;                     ///< m, tip to every region and obstacle along the move
+};
+
 struct TaskSpec {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< world point, projected onto the surface
   double desired_force = 1.0;  ///< F_d, N (eps_d = F_d / K_e); required in a file
@@ -105,6 +113,10 @@ struct TaskSpec {
   double approach_timeout = 30.0;    ///< s
   double stabilize_duration = 4.0;   ///< s
   double track_settle = 1.0;         ///< s
+  /// "direct": land at the target; "nearest": land at the surface point nearest the start,
+  /// then move in contact to the target (an implicit first move, held stabilize_duration).
+  std::string approach = "direct";
+  std::vector<MoveSpec> moves;       ///< after the stabilization, before the path
   PathSpec path;
 };
 
