@@ -25,7 +25,7 @@ from .enums import collision_name, phase_name
 from .errors import ScenarioError
 from .log import CORE_FIELDS, Log, log_arrays
 from .progress import ProgressBar
-from .spec import MoveSpec, Scenario
+from .spec import APPROACHES, MoveSpec, Scenario
 
 __all__ = ["Simulation", "describe_body_model"]
 
@@ -157,6 +157,9 @@ class Simulation:
         landing, then every move planned around the regions and lifted from where the last one ended.
         Returns the (s1, s2) and configuration the path starts from."""
         s = self.scenario
+        if s.task.approach not in APPROACHES:  # a spec changed in code has not been through the reader
+            raise ScenarioError("task.approach", f"got {_format.value(s.task.approach)}, expected one of "
+                                f"{_format.choices(APPROACHES)}", s.source)
         end_params, end_q = np.asarray(self.target.params), self.q_target
         legs = []
         if s.task.approach == "nearest":

@@ -88,6 +88,8 @@ def test_a_move_across_a_region_is_planned_around_it_and_one_into_a_region_is_re
     with pytest.raises(ScenarioError) as info:
         surfctl.Simulation(dataclasses.replace(s, task=dataclasses.replace(s.task, moves=(MoveSpec(inside, 0.5),))))
     assert info.value.field == "task.moves[0]" and "region 1" in str(info.value)
+    with pytest.raises(ScenarioError, match="task.approach: got 'sideways', expected one of"):
+        surfctl.Simulation(point_scenario(approach="sideways"))
 
 
 def test_nearest_lands_near_the_start_then_moves_to_the_target():

@@ -279,7 +279,10 @@ void SurfaceTaskController::moveReference(double local) {
   const double D = m.path->duration();
   const double at = std::min(local, D);
   m.path->sample(m.path->startTime() + at, d.q_d, d.qd_d, d.qdd_d);
-  const Eigen::Vector2d s = m.surface_path->params(pathParameterAt(D > 0.0 ? at / D : 1.0));
+  // The smoothstep rounds to 1 + 2e-16 just below τ = 1; the route's parameter must stay in [0, 1]
+  // (SurfacePath::params throws outside it, and step() must not throw).
+  const double u = std::min(std::max(pathParameterAt(D > 0.0 ? at / D : 1.0), 0.0), 1.0);
+  const Eigen::Vector2d s = m.surface_path->params(u);
   d.x_d = belt_.tipCenterAt(s.x(), s.y(), belt_.delta());
   d.path_u = d.path_progress = 0.0;  // the path has not begun
 }

@@ -179,5 +179,26 @@ TEST(MovesInContact, NearestApproachLandsNearTheStartThenMovesToTheTarget) {
   EXPECT_LE(r.max_force_deviation, 0.1 * spec.task.desired_force);
 }
 
+TEST(MovesInContact, TheWholeChainNearestLandingMoveThenThePathWithItsLeadIn) {
+  // approach → stabilize at the nearest point → move to the target → the paper's loop, which
+  // starts 0.19 m away (lead-in) → done. This run also caught the route parameter rounding to
+  // 1 + 2e-16 at the end of a move (a throw inside step()).
+  ScenarioSpec spec = test::paperSpec();  // with the paper's 4 s stabilization and hold
+  spec.task.approach = "nearest";
+  spec.task.start_tool_position = Eigen::Vector3d(0.62, -0.32, 0.0);
+  const BuiltScenario built = buildScenario(spec);
+  ASSERT_EQ(built.moves.size(), 1u);
+  auto sim = makeSimulation(built);
+  sim->run();
+  ASSERT_TRUE(sim->finished()) << sim->stopReason();
+  const RunSummary summary = summarizeRun(*sim, built.desired_force);
+  std::printf("whole chain: contact at step %d, track error initial %.4f m, second half max %.2e m, track force "
+              "mean %.5f N\n", summary.contact_step, summary.track_error_initial, summary.track_error_max_second_half,
+              summary.track_force_mean);
+  expectEveryClaim(summary);
+  EXPECT_NEAR(summary.track_error_initial, 0.19, 0.005);  // the loop's start from the target
+  EXPECT_LE(summary.track_error_max_second_half, 1e-4);
+}
+
 }  // namespace
 }  // namespace surfctl
