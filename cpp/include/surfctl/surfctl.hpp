@@ -13,6 +13,8 @@
 #include "surfctl/geometry/body_sphere_covering.hpp"
 #include "surfctl/geometry/clearance_query.hpp"
 #include "surfctl/geometry/clearance_value.hpp"
+#include "surfctl/geometry/bspline_basis.hpp"
+#include "surfctl/geometry/bspline_surface.hpp"
 #include "surfctl/geometry/cylinder.hpp"
 #include "surfctl/geometry/ellipsoid.hpp"
 #include "surfctl/geometry/ellipsoid_obstacle.hpp"
