@@ -9,6 +9,7 @@
 namespace surfctl::python {
 void bind_model(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
+void bind_bspline(pybind11::module_& m);  // after bind_geometry (Surface)
 void bind_navigation(pybind11::module_& m);
 void bind_control(pybind11::module_& m);
 void bind_plant(pybind11::module_& m);

@@ -7,6 +7,7 @@ PYBIND11_MODULE(_core, m) {
 #endif
   surfctl::python::bind_model(m);
   surfctl::python::bind_geometry(m);
+  surfctl::python::bind_bspline(m);
   surfctl::python::bind_navigation(m);
   surfctl::python::bind_control(m);
   surfctl::python::bind_plant(m);

@@ -9,10 +9,12 @@ The modules are layers; each imports only modules of the layers above it in this
 
 1. ``_format`` (numbers in messages), ``errors`` (ScenarioError)
 2. ``spec`` (the scenario as frozen dataclasses)
-3. ``toml_values`` -> ``read_faults``, ``overrides`` (``--set`` on the document) -> ``read_scenario``
+3. ``toml_values`` -> ``read_faults``, ``overrides`` (``--set`` on the document), ``read_control_points``
+   (a B-spline's control grid) -> ``read_scenario``
    (a TOML document to a spec, no C++)
 4. ``_core`` (the C++ extension)
-5. ``enums`` (the C++ enums as IntEnums), ``models`` (the shipped robot, data files)
+5. ``enums`` (the C++ enums as IntEnums), ``models`` (the shipped robot, data files), ``bspline_fit``
+   (``BSplineSurface.fit``)
 6. ``build`` (a spec to ``_core`` objects)
 7. ``setup_checks`` (checks that need the robot and the geometry)
 8. ``loading`` (``load_scenario``: read, then check), ``sweep_variants``
@@ -25,6 +27,7 @@ from ._core import (
     BeltRegion,
     BeltZone,
     BodySphere,
+    BSplineSurface,
     ClearanceQuery,
     Cylinder,
     DoubleIntegratorPlant,
@@ -57,6 +60,7 @@ from ._core import (
     solve_surface_target,
     solve_tool_target,
 )
+from .bspline_fit import BSplineFit
 from .errors import ScenarioError
 from .loading import load_scenario, parse_scenario
 from .log import Log
@@ -77,12 +81,12 @@ def draw_scene(*args, **kwargs):
     return _draw_scene(*args, **kwargs)
 
 __all__ = [
-    "BeltRegion", "BeltZone", "BodySphere", "ClearanceQuery", "Cylinder", "DoubleIntegratorPlant",
+    "BeltRegion", "BeltZone", "BodySphere", "BSplineSurface", "ClearanceQuery", "Cylinder", "DoubleIntegratorPlant",
     "DynamicController", "DynamicControllerParams", "EllipsePath", "Ellipsoid", "EllipsoidObstacle", "JointInfo",
     "JointTrajectory", "JointType", "KinematicController", "KinematicControllerParams", "NavigationForm",
     "NavigationFunction", "NavigationMode", "NavigationParams", "OdePlant", "OdePlantOptions", "Plane", "RasterPath",
     "RobotModel", "Scene", "Sphere", "SurfaceRegion", "TaskPlan", "__version__",
     "body_spheres_from_collision_geometry", "lift_path", "solve_surface_target", "solve_tool_target",
     "data_path", "pa10", "draw_scene", "sweep", "Scenario", "ScenarioError", "load_scenario", "parse_scenario",
-    "Log", "Simulation", "format_summary", "summarize",
+    "Log", "Simulation", "format_summary", "summarize", "BSplineFit",
 ]

@@ -106,6 +106,8 @@ def build_surface(spec: SurfaceSpec) -> _core.Surface:
         return _core.Plane(_pose(spec.position, spec.rpy), spec.half_extents[0], spec.half_extents[1])
     if spec.type == "cylinder":
         return _core.Cylinder(_pose(spec.position, spec.rpy), spec.radius, spec.half_length)
+    if spec.type == "bspline":
+        return _core.BSplineSurface(spec.control_points, spec.degree, spec.flip_normal, spec.thickness)
     raise ScenarioError("surface.type", f"got {spec.type!r}")  # unreachable after validation
 
 

@@ -15,6 +15,7 @@ from typing import Any, Dict, Optional, Tuple
 
 from . import _format
 from .errors import ScenarioError
+from .read_control_points import control_points_from_file, control_points_from_toml
 from .read_faults import read_faults, read_force_monitor
 from .spec import (
     CONTROLLER_TYPES, CROSS_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec,
@@ -97,6 +98,7 @@ _SURFACE_KEYS = {
     "sphere": ("center", "radius"),
     "plane": ("position", "rpy", "half_extents"),
     "cylinder": ("position", "rpy", "radius", "half_length"),
+    "bspline": ("degree", "control_points", "control_points_file", "flip_normal", "thickness"),
 }
 
 
@@ -111,7 +113,30 @@ def _bound(path: str, value: float, ok: bool, interval: str, source: Optional[st
 MAX_STIFFNESS = 1e9
 
 
-def _read_surface(data: Any, source: Optional[str]) -> SurfaceSpec:
+def _read_bspline(t: Table, source: Optional[str], base_dir: Optional[Path]) -> Dict[str, Any]:
+    """[surface] type = "bspline": the grid inline or from a file (relative to the scenario's folder)."""
+    d = SurfaceSpec()
+    kw: Dict[str, Any] = {"degree": t.get("degree", integer, d.degree, 1)}
+    if not 3 <= kw["degree"] <= 5:
+        raise ScenarioError("surface.degree", f"got {kw['degree']}, expected 3, 4 or 5", source)
+    if t.has("control_points") == t.has("control_points_file"):
+        raise ScenarioError("surface.control_points", "given with control_points_file, expected one of the two"
+                            if t.has("control_points") else "missing required field (or control_points_file)", source)
+    if t.has("control_points"):
+        kw["control_points"] = control_points_from_toml(t.data["control_points"], source)
+    else:
+        shown = t.get("control_points_file", string, "")
+        file = Path(shown)
+        if base_dir is not None and not file.is_absolute():
+            file = base_dir / file
+        kw["control_points_file"] = shown
+        kw["control_points"] = control_points_from_file(file, shown, source)
+    kw["flip_normal"] = t.get("flip_normal", boolean, d.flip_normal)
+    kw["thickness"] = t.get("thickness", positive, d.thickness)
+    return kw
+
+
+def _read_surface(data: Any, source: Optional[str], base_dir: Optional[Path] = None) -> SurfaceSpec:
     if not isinstance(data, dict):
         raise ScenarioError("surface", f"got {_format.value(data)} ({type_name(data)}), expected a table", source)
     if "type" not in data:
@@ -137,6 +162,8 @@ def _read_surface(data: Any, source: Optional[str]) -> SurfaceSpec:
         kw["position"] = t.get("position", vector, d.position, 3)
         kw["rpy"] = t.get("rpy", vector, d.rpy, 3)
         kw["half_extents"] = t.need("half_extents", positive_vector, 2)
+    elif kind == "bspline":
+        kw.update(_read_bspline(t, source, base_dir))
     else:  # cylinder
         kw["position"] = t.get("position", vector, d.position, 3)
         kw["rpy"] = t.get("rpy", vector, d.rpy, 3)
@@ -364,7 +391,7 @@ def read_scenario(data: Dict[str, Any], source: Optional[str] = None, name: str 
         name=string("name", data["name"], source) if "name" in data else name,
         description=_description(data.get("description", ""), source),
         robot=robot,
-        surface=_read_surface(data["surface"], source),
+        surface=_read_surface(data["surface"], source, base_dir),
         obstacles=_read_obstacles(data.get("obstacles", []), source),
         regions=_read_regions(data.get("regions", []), source),
         task=_read_task(data["task"], source),

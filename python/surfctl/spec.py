@@ -57,7 +57,7 @@ class RobotSpec:
 
 @dataclass(frozen=True)
 class SurfaceSpec:
-    type: str = "ellipsoid"                  #: ellipsoid | sphere | plane | cylinder
+    type: str = "ellipsoid"                  #: ellipsoid | sphere | plane | cylinder | bspline
     center: Vec3 = (0.0, 0.0, 0.0)           #: m (ellipsoid, sphere)
     semi_axes: Vec3 = (1.0, 1.0, 1.0)        #: m (ellipsoid)
     radius: float = 1.0                      #: m (sphere, cylinder)
@@ -66,6 +66,12 @@ class SurfaceSpec:
     rpy: Vec3 = (0.0, 0.0, 0.0)              #: rad, orientation of the pose (plane, cylinder)
     half_extents: Vec2 = (1.0, 1.0)          #: m (plane)
     half_length: float = 1.0                 #: m (cylinder)
+    degree: int = 3                          #: bspline: 3, 4 or 5
+    #: m, bspline: control_points[r][c] = (x, y, z), rows along s2, columns along s1
+    control_points: Tuple[Tuple[Vec3, ...], ...] = ()
+    control_points_file: str = ""            #: bspline: the file as the scenario names it ("" when inline)
+    flip_normal: bool = False                #: bspline: the free side is -(dg/ds1 x dg/ds2)
+    thickness: float = 0.2                   #: m, bspline: the slab behind the patch
     stiffness: float = 100.0                 #: K_e, N/m
     damping: float = 0.0                     #: c_e, N s/m
     friction: float = 0.0                    #: Coulomb mu
@@ -297,7 +303,7 @@ class Scenario:
         return _dataclass_from_dict(cls, data, "scenario")
 
 
-SURFACE_TYPES = ("ellipsoid", "sphere", "plane", "cylinder")
+SURFACE_TYPES = ("ellipsoid", "sphere", "plane", "cylinder", "bspline")
 PATH_TYPES = ("ellipse", "raster", "none")
 CONTROLLER_TYPES = ("dynamic", "kinematic")
 PLANT_TYPES = ("ode", "double_integrator", "kinematic")

@@ -17,10 +17,10 @@ LAYERS: List[List[str]] = [
     ["_format", "errors"],              # how messages print numbers; ScenarioError
     ["spec"],                           # the scenario as plain frozen dataclasses
     ["toml_values"],                    # typed getters of TOML values, Table
-    ["read_faults", "overrides"],       # [faults], [force_monitor] -> spec; --set KEY=VALUE on the document
+    ["read_faults", "overrides", "read_control_points"],  # [faults], [force_monitor] -> spec; --set KEY=VALUE on the document; a B-spline's control grid
     ["read_scenario"],                  # a parsed TOML document -> Scenario
     ["_core"],                          # the C++ extension: nothing above reads C++ into a spec
-    ["enums", "models"],                # the C++ enums as IntEnums; the shipped robot and data files
+    ["enums", "models", "bspline_fit"],  # the C++ enums as IntEnums; the shipped robot and data files; B-spline fitting
     ["build"],                          # spec -> _core objects
     ["setup_checks"],                   # checks that need the robot and the geometry
     ["loading", "sweep_variants"],      # load_scenario: read, then check; a sweep's variants

@@ -77,7 +77,9 @@ BSplineSurface::Foot BSplineSurface::descend(const Eigen::Vector3d& p, Eigen::Ve
     s = next;
     d = dn;
     f = fn;
-    if (moved < 1e-15) break;
+    // Newton converges quadratically: after a step this short the next would be below
+    // rounding (|Δs| ~ 1e-24).
+    if (moved < 1e-12) break;
   }
   Foot out;
   out.s = s;
@@ -87,29 +89,71 @@ BSplineSurface::Foot BSplineSurface::descend(const Eigen::Vector3d& p, Eigen::Ve
   return out;
 }
 
+double BSplineSurface::spanBoxDistanceSq(std::size_t span, const Eigen::Vector3d& p, double grow) const {
+  const Eigen::Vector3d out =
+      (span_lo_[span].array() - grow - p.array()).max(p.array() - span_hi_[span].array() - grow).max(0.0);
+  return out.squaredNorm();
+}
+
+// The seed samples of span (a, b), each sample in one span (the last span also holds
+// s = 1), inserted into the sorted best list of `seeds` entries.
+void BSplineSurface::scanSpan(int a, int b, const Eigen::Vector3d& p, double* best_d, int* best_i, int seeds) const {
+  const int i_end = a == basis1_.spans() - 1 ? grid_n1_ - 1 : (a + 1) * per_span1_ - 1;
+  const int j_end = b == basis2_.spans() - 1 ? grid_n2_ - 1 : (b + 1) * per_span2_ - 1;
+  for (int j = b * per_span2_; j <= j_end; ++j) {
+    for (int i = a * per_span1_; i <= i_end; ++i) {
+      const int k = j * grid_n1_ + i;
+      const double dk = (grid_points_[static_cast<std::size_t>(k)] - p).squaredNorm();
+      if (!(dk < best_d[seeds - 1])) continue;
+      int pos = seeds - 1;
+      while (pos > 0 && dk < best_d[pos - 1]) {
+        best_d[pos] = best_d[pos - 1];
+        best_i[pos] = best_i[pos - 1];
+        --pos;
+      }
+      best_d[pos] = dk;
+      best_i[pos] = k;
+    }
+  }
+}
+
 BSplineSurface::Foot BSplineSurface::foot(const Eigen::Vector3d& p) const {
-  // The kSeeds nearest grid samples (insertion into a fixed array: no allocation).
+  // The kSeeds nearest grid samples: first those of the nearest span box, then of every
+  // span whose box is nearer than the kSeeds-th sample found so far.
   std::array<double, kSeeds> best_d;
   std::array<int, kSeeds> best_i;
   best_d.fill(std::numeric_limits<double>::infinity());
   best_i.fill(0);
-  for (int k = 0; k < static_cast<int>(grid_points_.size()); ++k) {
-    const double dk = (grid_points_[static_cast<std::size_t>(k)] - p).squaredNorm();
-    if (!(dk < best_d[kSeeds - 1])) continue;
-    int pos = kSeeds - 1;
-    while (pos > 0 && dk < best_d[static_cast<std::size_t>(pos - 1)]) {
-      best_d[static_cast<std::size_t>(pos)] = best_d[static_cast<std::size_t>(pos - 1)];
-      best_i[static_cast<std::size_t>(pos)] = best_i[static_cast<std::size_t>(pos - 1)];
-      --pos;
+  const int spans1 = basis1_.spans();
+  const auto span_count = span_lo_.size();
+  std::size_t nearest = 0;
+  double nearest_d = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < span_count; ++k) {
+    const double d = spanBoxDistanceSq(k, p, 0.0);
+    if (d < nearest_d) {
+      nearest_d = d;
+      nearest = k;
     }
-    best_d[static_cast<std::size_t>(pos)] = dk;
-    best_i[static_cast<std::size_t>(pos)] = k;
+  }
+  const int na = static_cast<int>(nearest) % spans1, nb = static_cast<int>(nearest) / spans1;
+  scanSpan(na, nb, p, best_d.data(), best_i.data(), kSeeds);
+  for (std::size_t k = 0; k < span_count; ++k) {
+    if (k == nearest || !(spanBoxDistanceSq(k, p, 0.0) < best_d[kSeeds - 1])) continue;
+    scanSpan(static_cast<int>(k) % spans1, static_cast<int>(k) / spans1, p, best_d.data(), best_i.data(), kSeeds);
   }
   const bool none_fixed[2] = {false, false};
   Foot result;
   result.half_sq = std::numeric_limits<double>::infinity();
   for (int k = 0; k < kSeeds; ++k) {
     const int g = best_i[static_cast<std::size_t>(k)];
+    if (!std::isfinite(best_d[static_cast<std::size_t>(k)])) break;
+    // A seed next to an earlier one (on the grid) starts in the same basin: skip it.
+    bool repeat = false;
+    for (int e = 0; e < k; ++e) {
+      const int o = best_i[static_cast<std::size_t>(e)];
+      repeat = repeat || (std::abs(o % grid_n1_ - g % grid_n1_) <= 1 && std::abs(o / grid_n1_ - g / grid_n1_) <= 1);
+    }
+    if (repeat) continue;
     const Eigen::Vector2d seed(static_cast<double>(g % grid_n1_) / (grid_n1_ - 1),
                                static_cast<double>(g / grid_n1_) / (grid_n2_ - 1));
     const Foot f = descend(p, seed, none_fixed);
@@ -235,11 +279,11 @@ double BSplineSurface::distanceToBorderAt(const Eigen::Vector3d& p) const {
 }
 
 double BSplineSurface::signedDistanceLowerBound(const Eigen::Vector3d& p) const {
-  // The patch lies in its control points' convex hull, the slab within T of the patch:
-  // both inside box_lo_..box_hi_. Within the slab σ >= −T/2.
-  const Eigen::Vector3d outside = (box_lo_ - p).cwiseMax(p - box_hi_).cwiseMax(0.0);
-  const double d = outside.norm();
-  return d > 0.0 ? d : -0.5 * thickness_;
+  // Each span's patch lies in its box, the slab within T of the patch: the nearest box
+  // grown by T bounds σ from below outside; within the slab σ >= −T/2.
+  double d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < span_lo_.size(); ++k) d2 = std::min(d2, spanBoxDistanceSq(k, p, thickness_));
+  return d2 > 0.0 ? std::sqrt(d2) : -0.5 * thickness_;
 }
 
 }  // namespace surfctl

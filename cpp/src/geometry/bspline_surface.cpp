@@ -55,7 +55,8 @@ int checkedCols(const std::vector<std::vector<Eigen::Vector3d>>& grid, int degre
 
 // Samples per parameter direction for the checks and ρ_m, and for the projection's seeds.
 int denseSamples(int spans) { return std::max(33, 8 * spans + 1); }
-int seedSamples(int spans) { return std::max(25, 6 * spans + 1); }
+// At least 4 per knot interval and 16 over [0, 1] (a patch with few spans may still bend).
+int seedSamplesPerSpan(int spans) { return std::max(4, (16 + spans - 1) / spans); }
 
 }  // namespace
 
@@ -163,14 +164,12 @@ double BSplineSurface::largestCurvature(double s1, double s2) const {
 }
 
 void BSplineSurface::sampleAndValidate() {
-  box_lo_ = box_hi_ = cp_.front();
+  Eigen::Vector3d lo = cp_.front(), hi = cp_.front();
   for (const Eigen::Vector3d& q : cp_) {
-    box_lo_ = box_lo_.cwiseMin(q);
-    box_hi_ = box_hi_.cwiseMax(q);
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
   }
-  const double diag = (box_hi_ - box_lo_).norm();
-  box_lo_.array() -= thickness_;
-  box_hi_.array() += thickness_;
+  const double diag = (hi - lo).norm();
 
   // The normal must exist everywhere: |∂g/∂s1 × ∂g/∂s2| checked on a dense grid (a
   // collapsed row or column of control points makes it vanish along an edge).
@@ -226,14 +225,31 @@ void BSplineSurface::sampleAndValidate() {
          " (the smallest radius of curvature), so every point of the slab behind the patch has one foot on it");
   }
 
-  grid_n1_ = seedSamples(basis1_.spans());
-  grid_n2_ = seedSamples(basis2_.spans());
+  const int spans1 = basis1_.spans(), spans2 = basis2_.spans();
+  per_span1_ = seedSamplesPerSpan(spans1);
+  per_span2_ = seedSamplesPerSpan(spans2);
+  grid_n1_ = per_span1_ * spans1 + 1;
+  grid_n2_ = per_span2_ * spans2 + 1;
   grid_points_.clear();
   grid_points_.reserve(static_cast<std::size_t>(grid_n1_ * grid_n2_));
   for (int j = 0; j < grid_n2_; ++j)
     for (int i = 0; i < grid_n1_; ++i)
       grid_points_.push_back(
           evaluate(static_cast<double>(i) / (grid_n1_ - 1), static_cast<double>(j) / (grid_n2_ - 1), 0).point);
+  span_lo_.clear();
+  span_hi_.clear();
+  for (int b = 0; b < spans2; ++b) {
+    for (int a = 0; a < spans1; ++a) {
+      Eigen::Vector3d slo = controlPoint(b, a), shi = slo;
+      for (int r = b; r <= b + degree(); ++r)
+        for (int c = a; c <= a + degree(); ++c) {
+          slo = slo.cwiseMin(controlPoint(r, c));
+          shi = shi.cwiseMax(controlPoint(r, c));
+        }
+      span_lo_.push_back(slo);
+      span_hi_.push_back(shi);
+    }
+  }
 }
 
 }  // namespace surfctl

@@ -11,6 +11,7 @@
 #include <initializer_list>
 
 #include "surfctl/geometry/body_sphere_covering.hpp"
+#include "surfctl/geometry/bspline_surface.hpp"
 #include "surfctl/geometry/cylinder.hpp"
 #include "surfctl/geometry/ellipsoid.hpp"
 #include "surfctl/geometry/plane.hpp"
@@ -154,7 +155,7 @@ void checkChoices(const ScenarioSpec& s) {
     }
     fail(s, field, "got '" + v + "', expected one of " + allowed);
   };
-  one_of("surface.type", s.surface.type, {"ellipsoid", "sphere", "plane", "cylinder"});
+  one_of("surface.type", s.surface.type, {"ellipsoid", "sphere", "plane", "cylinder", "bspline"});
   one_of("task.path.type", s.task.path.type, {"ellipse", "raster", "none"});
   one_of("controller.type", s.controller.type, {"dynamic", "kinematic"});
   one_of("controller.nav_form", s.controller.nav_form, {"rk", "paper"});
@@ -261,10 +262,11 @@ std::shared_ptr<const Surface> buildSurface(const ScenarioSpec& s) {
     if (f.type == "sphere") return std::make_shared<Sphere>(f.center, f.radius);
     if (f.type == "plane") return std::make_shared<Plane>(pose(f.position, f.rpy), f.half_extents[0], f.half_extents[1]);
     if (f.type == "cylinder") return std::make_shared<Cylinder>(pose(f.position, f.rpy), f.radius, f.half_length);
+    if (f.type == "bspline") return std::make_shared<BSplineSurface>(f.control_points, f.degree, f.flip_normal, f.thickness);
   } catch (const std::invalid_argument& e) {
     fail(s, "surface", e.what());
   }
-  fail(s, "surface.type", "got \"" + f.type + "\", expected one of \"ellipsoid\", \"sphere\", \"plane\", \"cylinder\"");
+  fail(s, "surface.type", "got \"" + f.type + "\", expected one of \"ellipsoid\", \"sphere\", \"plane\", \"cylinder\", \"bspline\"");
 }
 
 BodyModel buildBodyModel(const ScenarioSpec& s, const RobotModel& model) {

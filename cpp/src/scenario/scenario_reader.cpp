@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "surfctl/model/format.hpp"
+#include "control_points.hpp"
 #include "toml_fields.hpp"
 
 namespace surfctl {
@@ -124,21 +125,47 @@ void requireEach(const Context& c, const std::string& path, const Eigen::VectorX
   }
 }
 
-SurfaceSpec parseSurface(const Context& c, const toml::node* node) {
+/// [surface] type = "bspline": the grid inline or from a file (relative to the scenario's
+/// folder), the degree the surface supports, the free side and the slab.
+void parseBSpline(const Context& c, const Table& t, const std::string& base_dir, SurfaceSpec& s) {
+  const SurfaceSpec d;
+  s.degree = t.integer("degree", d.degree, 1);
+  if (s.degree < 3 || s.degree > 5) {
+    c.fail("surface.degree", "got " + std::to_string(s.degree) + ", expected 3, 4 or 5");
+  }
+  if (t.has("control_points") == t.has("control_points_file")) {
+    c.fail("surface.control_points", t.has("control_points")
+                                         ? "given with control_points_file, expected one of the two"
+                                         : "missing required field (or control_points_file)");
+  }
+  if (t.has("control_points")) {
+    s.control_points = scenario_detail::controlPointsFromToml(c, *t.find("control_points"));
+  } else {
+    s.control_points_file = t.string("control_points_file", "");
+    fs::path file(s.control_points_file);
+    if (!base_dir.empty() && !file.is_absolute()) file = fs::path(base_dir) / file;
+    s.control_points = scenario_detail::controlPointsFromFile(c, file.string(), s.control_points_file);
+  }
+  s.flip_normal = t.boolean("flip_normal", d.flip_normal);
+  s.thickness = t.num("thickness", Range::Positive, d.thickness);
+}
+
+SurfaceSpec parseSurface(const Context& c, const toml::node* node, const std::string& base_dir) {
   if (!node->is_table()) {
     c.fail("surface", "got " + scenario_detail::describe(*node) + " (" + scenario_detail::typeName(*node) +
                           "), expected a table");
   }
   const toml::node* type = node->as_table()->get("type");
   if (type == nullptr) {
-    c.fail("surface.type", "missing required field; expected one of \"ellipsoid\", \"sphere\", \"plane\", \"cylinder\"");
+    c.fail("surface.type", "missing required field; expected one of \"ellipsoid\", \"sphere\", \"plane\", \"cylinder\", \"bspline\"");
   }
-  const std::string kind = scenario_detail::choice(c, "surface.type", *type, {"ellipsoid", "sphere", "plane", "cylinder"});
+  const std::string kind = scenario_detail::choice(c, "surface.type", *type, {"ellipsoid", "sphere", "plane", "cylinder", "bspline"});
   static const std::map<std::string, std::vector<std::string>> kKeys = {
       {"ellipsoid", {"center", "semi_axes", "rotation_rpy"}},
       {"sphere", {"center", "radius"}},
       {"plane", {"position", "rpy", "half_extents"}},
-      {"cylinder", {"position", "rpy", "radius", "half_length"}}};
+      {"cylinder", {"position", "rpy", "radius", "half_length"}},
+      {"bspline", {"degree", "control_points", "control_points_file", "flip_normal", "thickness"}}};
   std::vector<std::string> allowed = {"type"};
   allowed.insert(allowed.end(), kKeys.at(kind).begin(), kKeys.at(kind).end());
   allowed.insert(allowed.end(), {"stiffness", "damping", "friction"});
@@ -164,6 +191,8 @@ SurfaceSpec parseSurface(const Context& c, const toml::node* node) {
     s.rpy = t.vector3("rpy", d.rpy);
     s.half_extents = t.vector2Need("half_extents");
     requireEach(c, "surface.half_extents", s.half_extents);
+  } else if (kind == "bspline") {
+    parseBSpline(c, t, base_dir, s);
   } else {
     s.position = t.vector3("position", d.position);
     s.rpy = t.vector3("rpy", d.rpy);
@@ -493,7 +522,7 @@ ScenarioSpec parseScenario(const std::string& text, const std::string& source, c
     }
     s.description = d->as_string()->get();
   }
-  s.surface = parseSurface(c, data.get("surface"));
+  s.surface = parseSurface(c, data.get("surface"), base_dir);
   s.obstacles = parseObstacles(c, data.get("obstacles"));
   s.regions = parseRegions(c, data.get("regions"));
   s.task = parseTask(c, data.get("task"));

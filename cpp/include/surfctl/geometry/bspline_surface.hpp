@@ -103,9 +103,14 @@ class BSplineSurface final : public Surface {
   double thickness_;
   double rho_m_ = 0.0;
   double speed1_ = 0.0, speed2_ = 0.0;  // ℓ1, ℓ2: the smallest |∂g/∂s1|, |∂g/∂s2| sampled
-  Eigen::Vector3d box_lo_, box_hi_;     // the control points' box grown by T (lower bound)
-  int grid_n1_ = 0, grid_n2_ = 0;       // the seed grid
+  // The seed grid: per_span samples per knot interval and direction, so each sample lies
+  // in one span; each span's patch lies in the box of its (degree + 1)² control points
+  // (the convex-hull property), which lets the seed search skip the spans that are far.
+  int per_span1_ = 0, per_span2_ = 0, grid_n1_ = 0, grid_n2_ = 0;
   std::vector<Eigen::Vector3d> grid_points_;
+  std::vector<Eigen::Vector3d> span_lo_, span_hi_;  // span (a, b) at a + b * spans along s1
+  double spanBoxDistanceSq(std::size_t span, const Eigen::Vector3d& p, double grow) const;
+  void scanSpan(int a, int b, const Eigen::Vector3d& p, double* best_d, int* best_i, int seeds) const;
 };
 
 }  // namespace surfctl

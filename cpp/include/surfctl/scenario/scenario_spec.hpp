@@ -51,7 +51,7 @@ struct RobotSpec {
 };
 
 struct SurfaceSpec {
-  std::string type = "ellipsoid";  ///< ellipsoid | sphere | plane | cylinder
+  std::string type = "ellipsoid";  ///< ellipsoid | sphere | plane | cylinder | bspline
   Eigen::Vector3d center = Eigen::Vector3d::Zero();        ///< m (ellipsoid, sphere)
   Eigen::Vector3d semi_axes = Eigen::Vector3d::Ones();     ///< m (ellipsoid)
   double radius = 1.0;                                     ///< m (sphere, cylinder)
@@ -60,6 +60,13 @@ struct SurfaceSpec {
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();           ///< rad, orientation of the pose (plane, cylinder)
   Eigen::Vector2d half_extents = Eigen::Vector2d::Ones();  ///< m (plane)
   double half_length = 1.0;                                ///< m (cylinder)
+  int degree = 3;                                          ///< bspline: 3, 4 or 5
+  /// bspline: m, control_points[r][c], rows along s2, columns along s1 (read from
+  /// control_points_file when one is given).
+  std::vector<std::vector<Eigen::Vector3d>> control_points;
+  std::string control_points_file;  ///< bspline: the file as the scenario names it ("" when inline)
+  bool flip_normal = false;         ///< bspline: the free side is -(dg/ds1 x dg/ds2)
+  double thickness = 0.2;           ///< m, bspline: the slab behind the patch
   double stiffness = 100.0;  ///< K_e, N/m
   double damping = 0.0;      ///< c_e, N s/m
   double friction = 0.0;     ///< Coulomb mu
