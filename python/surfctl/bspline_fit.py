@@ -66,7 +66,7 @@ def fit(points, shape: Tuple[int, int], degree: int = 3, parametrization: str = 
                          "(along s2) of k points (along s1)")
     if not np.all(np.isfinite(x)):
         i, j, _ = np.argwhere(~np.isfinite(x))[0]
-        raise ValueError(f"BSplineSurface.fit: points[{i}][{j}] = {tuple(x[i, j])}, expected finite coordinates")
+        raise ValueError(f"BSplineSurface.fit: points[{i}][{j}] = {tuple(float(v) for v in x[i, j])}, expected finite coordinates")
     try:
         rows, cols = (int(v) for v in shape)
     except (TypeError, ValueError):

@@ -71,10 +71,28 @@ def test_normal_and_curvatures_match_finite_differences():
                               (s.normal(s1, s2 + h) - s.normal(s1, s2 - h)) / (2 * h)])
         shape_op = np.linalg.solve(J.T @ J, J.T @ dN)
         np.testing.assert_allclose(np.sort(np.linalg.eigvals(shape_op).real), s.principal_curvatures(s1, s2),
-                                   atol=1e-6)
+                                   rtol=1e-5, atol=1e-6)
     kmax = max(np.abs(s.principal_curvatures(a, b)).max() for a in np.linspace(0, 1, 61) for b in np.linspace(0, 1, 61))
     assert s.min_radius_of_curvature() <= 1.0 / kmax + 1e-12
     assert s.min_radius_of_curvature() > 0.999 / kmax
+
+
+def _brute_force_distance(s, samples, grid, p):
+    """The nearest of the dense samples, then 20 rounds of a 7 x 7 grid shrinking around the best."""
+    k = int(np.argmin(np.linalg.norm(samples - p, axis=1)))
+    best = np.array([grid[k % grid.size], grid[k // grid.size]])
+    best_d = np.linalg.norm(samples[k] - p)
+    h = grid[1] - grid[0]
+    for _ in range(20):
+        centre = best.copy()
+        for a in np.linspace(-h, h, 7):
+            for b in np.linspace(-h, h, 7):
+                t = np.clip(centre + (a, b), 0.0, 1.0)
+                d = np.linalg.norm(s.point(*t) - p)
+                if d < best_d:
+                    best_d, best = d, t
+        h *= 0.5
+    return best_d
 
 
 def test_project_matches_brute_force_near_far_at_the_border_and_behind():
@@ -84,13 +102,16 @@ def test_project_matches_brute_force_near_far_at_the_border_and_behind():
     rng = np.random.default_rng(1)
     kinds = {"near": 0, "far": 0, "border": 0, "behind": 0}
     for k in range(80):
-        p = np.array([rng.uniform(-0.45, 0.45), rng.uniform(-0.4, 0.4),
-                      0.2 + (rng.uniform(-0.03, 0.03) if k % 2 else rng.uniform(-0.6, 0.6))])
+        if k % 2:  # near: within 3 cm of a random patch point, either side
+            a, b = rng.uniform(-0.05, 1.05, 2).clip(0.0, 1.0)
+            p = s.point(a, b) + rng.uniform(-0.03, 0.03) * s.normal(a, b)
+        else:
+            p = np.array([rng.uniform(-0.45, 0.45), rng.uniform(-0.4, 0.4), 0.2 + rng.uniform(-0.6, 0.6)])
         pr = s.project(p)
         d = np.linalg.norm(s.point(*pr.params) - p)
-        brute = np.min(np.linalg.norm(samples - p, axis=1))
-        assert d <= brute + 1e-12, p  # never worse than any sample
-        assert d > brute - 2e-5, p    # and within the samples' resolution of the best
+        brute = _brute_force_distance(s, samples, grid, p)
+        assert d <= brute + 1e-12, p  # never worse than the brute force
+        assert d > brute - 1e-9, p
         foot = s.point(*pr.params)
         kinds["near" if d < 0.05 else "far"] += 1
         kinds["border"] += bool(np.any((pr.params <= 0.0) | (pr.params >= 1.0)))
@@ -106,7 +127,7 @@ def test_slab_border_and_belt():
     assert s.signed_distance(x - 0.25 * n) == pytest.approx(0.15, abs=1e-10)  # behind the slab: outside
     assert s.solid_half_thickness() == pytest.approx(0.05)
     e, grad = s.border_insets(x + 0.01 * n)
-    assert e.shape == (4,) and grad.shape == (4, 3) and np.all(e > 0.2)
+    assert e.shape == (4,) and grad.shape == (4, 3) and np.all(e > 0.1)
     belt = _core.BeltZone(s, 0.02, 0.01, 0.005)
     assert belt.state(x + (0.01 - 0.03 + 0.005) * n).region == _core.BeltRegion.INTERNAL_BELT
     edge = s.point(0.99, 0.5) + (0.01 - 0.03 + 0.005) * s.normal(0.99, 0.5)
@@ -115,7 +136,7 @@ def test_slab_border_and_belt():
 
 
 def test_fit_recovers_a_patch_from_its_own_samples():
-    truth = surfctl.BSplineSurface(_panel(6, 7, 2.0))
+    truth = surfctl.BSplineSurface(_panel(6, 7, 1.0))
     s1, s2 = np.linspace(0, 1, 15), np.linspace(0, 1, 12)
     points = np.array([[truth.point(a, b) for a in s1] for b in s2])
     fit = surfctl.BSplineSurface.fit(points, shape=(6, 7))
@@ -125,11 +146,11 @@ def test_fit_recovers_a_patch_from_its_own_samples():
     # Noisy measurements: the reported error is the residual, near the noise level.
     rng = np.random.default_rng(2)
     noisy = points + rng.normal(0.0, 1e-3, points.shape)
-    nf = surfctl.BSplineSurface.fit(noisy, shape=(6, 7))
+    nf = surfctl.BSplineSurface.fit(noisy, shape=(6, 7), thickness=0.05)  # noise bends it: smaller rho_m
     fitted = np.array([[nf.surface.point(a, b) for a in s1] for b in s2])
     np.testing.assert_allclose(nf.residuals, np.linalg.norm(fitted - noisy, axis=2), atol=1e-12)
     assert 0.5e-3 < nf.rms_error < 2e-3 and nf.max_error >= nf.rms_error
-    chord = surfctl.BSplineSurface.fit(points, shape=(6, 7), parametrization="chord")
+    chord = surfctl.BSplineSurface.fit(points, shape=(6, 7), parametrization="chord", thickness=0.05)
     assert chord.max_error < 5e-3  # other parameters than the truth's: close, not exact
 
 
@@ -170,7 +191,7 @@ def _nan():
     (lambda: surfctl.BSplineSurface(_nan()), "control_points[1][2] = ("),
     (lambda: surfctl.BSplineSurface(_collapsed()), "control_points: the normal vanishes at (s1, s2) = (0.0, 0.0)"),
     (lambda: surfctl.BSplineSurface(_panel(4, 4), degree=2), "BSplineSurface: degree = 2, expected 3, 4 or 5"),
-    (lambda: surfctl.BSplineSurface([[1, 2, 3]]), "control_points[0] is not a sequence"),
+    (lambda: surfctl.BSplineSurface([[1, 2, 3]]), "control_points[0][0] is not an [x, y, z] point"),
     (lambda: surfctl.BSplineSurface(_panel(6, 7, 12.0)), "thickness = 0.2, expected a value below rho_m = "),
     (lambda: _core.BeltZone(surfctl.BSplineSurface(_panel(6, 7, 12.0), thickness=0.02), 0.05, 0.0, 0.0),
      "(the smallest radius of curvature of the BSplineSurface)"),

@@ -105,11 +105,12 @@ def test_the_scene_is_the_runs(paper_run, page):
     np.testing.assert_allclose(offset, sim.belt.delta - sim.belt.eps_d, atol=1e-4)  # g2 = g + (delta - eps_d) N
 
 
-@pytest.mark.parametrize("kind", ["sphere", "plane", "cylinder"])
+@pytest.mark.parametrize("kind", ["sphere", "plane", "cylinder", "bspline"])
 def test_every_surface_type_meshes(kind):
     surfaces = {"sphere": surfctl.Sphere(np.zeros(3), 0.4),
                 "plane": surfctl.Plane(np.eye(4), 0.5, 0.3),
-                "cylinder": surfctl.Cylinder(np.eye(4), 0.3, 0.4)}
+                "cylinder": surfctl.Cylinder(np.eye(4), 0.3, 0.4),
+                "bspline": surfctl.BSplineSurface(surfctl.load_scenario("panel").surface.control_points)}
     s = surfaces[kind]
     mesh = surface_mesh(s, n1=9, n2=5)
     points = np.array(mesh["positions"]).reshape(-1, 3)
@@ -210,6 +211,8 @@ def test_a_saved_log_replays_with_the_scenario_it_carries(paper_run, page, tmp_p
 def test_the_scenario_round_trips_through_json():
     s = surfctl.load_scenario("paper")
     assert surfctl.Scenario.from_dict(json.loads(json.dumps(s.to_dict()))) == s
+    panel = surfctl.load_scenario("panel")  # a B-spline's control grid: nested tuples
+    assert surfctl.Scenario.from_dict(json.loads(json.dumps(panel.to_dict()))) == panel
     with pytest.raises(surfctl.ScenarioError, match="scenario.robot.colour"):
         surfctl.Scenario.from_dict(dict(s.to_dict(), robot=dict(s.to_dict()["robot"], colour=1)))
 

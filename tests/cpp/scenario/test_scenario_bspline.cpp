@@ -77,7 +77,7 @@ TEST(BSplineScenario, ReadsThePanel) {
 // The messages the Python reader gives too (tests/python/test_bspline_scenario.py).
 TEST(BSplineScenario, ErrorsNameTheField) {
   const auto expect = [](const std::string& text, const std::string& fragment) {
-    const std::string msg = errorOf(text);
+    const std::string msg = errorOf(text, fs::path(test::dataPath("panel.toml")).parent_path().string());
     EXPECT_NE(msg.find(fragment), std::string::npos) << msg << "\n  expected: " << fragment;
   };
   expect(panelWith("degree = 3", "degree = 2"), "surface.degree: got 2, expected 3, 4 or 5");
@@ -88,8 +88,8 @@ TEST(BSplineScenario, ErrorsNameTheField) {
          "surface.control_points: got 5 (an integer), expected an array of rows of [x, y, z] points");
   expect(panelWithGrid("control_points = [5]"),
          "surface.control_points[0]: got 5 (an integer), expected an array of [x, y, z] points");
-  expect(panelWithGrid("control_points = [[[0.0, 1.0]]]"),
-         "surface.control_points[0][0]: got [0.0, 1.0] (2 entries), expected an array of 3 numbers");
+  expect(panelWithGrid("control_points = [[[0.5, 1.5]]]"),
+         "surface.control_points[0][0]: got [0.5, 1.5] (2 entries), expected an array of 3 numbers");
   expect(panelWithGrid("control_points = [[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [3.0, 0.0, 0.0]]]"),
          "surface: BSplineSurface: control_points has 1 rows, expected at least degree + 1 = 4");
   expect(panelWith("thickness = 0.2", "thickness = 0.2\nradius = 1.0"),

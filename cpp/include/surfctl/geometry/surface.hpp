@@ -11,9 +11,10 @@
 //  * The signed distance σ(p) is the Euclidean distance from p to the closest point of
 //    the surface, positive outside and negative inside. Where the closest point is an
 //    interior point of the surface, ∇σ(p) = N at that point.
-//  * Open surfaces (Plane, Cylinder) are closed into a solid so that σ is continuous
-//    everywhere and has no back side: a plane patch is the top face of a slab, a
-//    cylinder wall the side of a solid capped cylinder (docs/geometry.md, "Open surfaces"). σ is then
+//  * Open surfaces (Plane, Cylinder, BSplineSurface) are closed into a solid so that σ is
+//    continuous everywhere and has no back side: a plane patch is the top face of a slab, a
+//    cylinder wall the side of a solid capped cylinder, a B-spline patch the top face of a
+//    slab along its normal (docs/geometry.md, "Open surfaces"). σ is then
 //    the signed distance to that solid: beyond the patch's border it is the positive
 //    distance to the solid (to the border itself above the patch's plane), and
 //    Projection::gradient is ∇σ in every case. borderInsets() describes the border
@@ -59,9 +60,10 @@ struct Projection {
 };
 
 /// The border of a bounded surface as up to four insets e_i(p): how far the foot of p
-/// lies inside border edge i (< 0 beyond it), each affine in p, so ∇e_i is a constant
-/// unit vector. Plane: u ∓ x, v ∓ y in the patch frame; Cylinder: L ∓ z along the
-/// axis; closed surfaces: none (count = 0).
+/// lies inside border edge i (< 0 beyond it). Plane: u ∓ x, v ∓ y in the patch frame;
+/// Cylinder: L ∓ z along the axis (both affine in p, ∇e_i a constant unit vector);
+/// BSplineSurface: the foot's parameters scaled by the patch's smallest speed (smooth
+/// in p over the belt, bspline_surface.hpp); closed surfaces: none (count = 0).
 struct BorderInsets {
   static constexpr int kMax = 4;
   int count = 0;
