@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/carried_inertia.hpp"
 #include "model/robot_model_impl.hpp"
 
 namespace surfctl {
@@ -139,6 +140,7 @@ void RobotModel::setPassiveJointPositions(const std::vector<std::pair<std::strin
   }
   detail::placeAttachments(a);
   impl_->desc.attachments = std::move(a);
+  detail::lumpCarriedInertials(impl_->desc);
   impl_->revision = nextModelRevision();
 }
 
@@ -161,10 +163,24 @@ void RobotModel::setToolOffset(const Eigen::Vector3d& tool_offset) {
 double RobotModel::movingMass() const {
   double m = 0.0;
   for (const LinkInfo& link : impl_->desc.links) {
-    if (link.joints_before > 0 && link.has_inertial) m += link.inertial.mass;
+    if (link.joints_before > 0) m += link.body_inertial.mass;
   }
   return m;
 }
+
+namespace {
+// Every inertial scaleMasses multiplies: the chain links' own, their lumped bodies', the
+// attached links' own (kept scaled so that a later setPassiveJointPositions re-lumps them so).
+std::vector<LinkInertial*> scaledInertials(detail::ChainDescription& desc) {
+  std::vector<LinkInertial*> out;
+  for (LinkInfo& link : desc.links) {
+    out.push_back(&link.inertial);
+    out.push_back(&link.body_inertial);
+  }
+  for (AttachedLink& a : desc.attachments.links) out.push_back(&a.inertial);
+  return out;
+}
+}  // namespace
 
 void RobotModel::scaleMasses(double factor) {
   if (!std::isfinite(factor) || factor <= 0.0) {
@@ -172,9 +188,9 @@ void RobotModel::scaleMasses(double factor) {
                                 ", expected a finite value > 0");
   }
   Impl& d = *impl_;
-  for (LinkInfo& link : d.desc.links) {
-    link.inertial.mass *= factor;
-    link.inertial.inertia *= factor;
+  for (LinkInertial* in : scaledInertials(d.desc)) {
+    in->mass *= factor;
+    in->inertia *= factor;
   }
   // Rebuild the KDL chain with scaled segment inertias (a RigidBodyInertia scales
   // linearly in the mass: m, m·c and the rotational inertia all carry the factor).

@@ -62,6 +62,8 @@ class Collector {
     a.chain_link = chain_link;
     a.passive_joints = passive;
     a.has_mass = info.has_inertial && info.inertial.mass > 0.0;
+    a.has_inertial = info.has_inertial;
+    a.inertial = info.inertial;
     a.collisions = info.collisions;
     a.unplaceable = unplaceable;
     out_.links.push_back(a);

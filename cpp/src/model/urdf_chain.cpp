@@ -1,5 +1,6 @@
 #include "model/urdf_chain.hpp"
 #include "model/urdf_attachments.hpp"
+#include "model/carried_inertia.hpp"
 #include "surfctl/model/format.hpp"
 
 #include <algorithm>
@@ -251,13 +252,8 @@ ChainDescription buildChainFromUrdf(const std::string& xml, const std::string& s
     }
     info.joints_before = static_cast<int>(out.joints.size());
 
-    KDL::RigidBodyInertia inertia = KDL::RigidBodyInertia::Zero();
-    if (info.has_inertial) {
-      const Eigen::Matrix3d& I = info.inertial.inertia;
-      inertia = KDL::RigidBodyInertia(info.inertial.mass, toKdl(info.inertial.com),
-                                      KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
-    }
-    out.chain.addSegment(KDL::Segment(link.name, kdl_joint, origin, inertia));
+    // The segment's inertia is the link's with the links it carries (lumpCarriedInertials, below).
+    out.chain.addSegment(KDL::Segment(link.name, kdl_joint, origin, KDL::RigidBodyInertia::Zero()));
     out.links.push_back(std::move(info));
   }
 
@@ -265,6 +261,7 @@ ChainDescription buildChainFromUrdf(const std::string& xml, const std::string& s
   for (const LinkInfo& l : out.links) chain_names.push_back(l.name);
   out.attachments = collectAttachments(*model, chain_names, source);
   placeAttachments(out.attachments);
+  lumpCarriedInertials(out);
 
   if (out.joints.empty()) {
     throw std::invalid_argument(source + ": the chain from '" + base_link + "' to '" + tool_link +

@@ -5,7 +5,8 @@
 // is the standard one: the segment for a child link carries the URDF joint (its axis
 // expressed in the parent frame, through the joint origin) and, as its tip frame, the
 // joint origin; so segment.pose(q) = origin · Rot(axis_child, q), the child link frame.
-// The segment's inertia is the link's <inertial>, expressed in the child link frame.
+// The segment's inertia is the link's body_inertial (its <inertial> with the links it carries
+// lumped in, carried_inertia.hpp), expressed in the child link frame.
 
 #include <kdl/chain.hpp>
 #include <string>

@@ -164,7 +164,8 @@ void OdePlant::Impl::groupLinksIntoBodies() {
 }
 
 // Mass, COM and inertia of each body in its moving link's frame, fixed children merged
-// with the parallel-axis theorem.
+// with the parallel-axis theorem. Each link contributes its body_inertial, which already holds
+// the links off the chain it carries (the controller's KDL segments hold the same).
 void OdePlant::Impl::computeMassProperties() {
   const auto& links = model.links();
   const int nlinks = static_cast<int>(links.size());
@@ -177,9 +178,9 @@ void OdePlant::Impl::computeMassProperties() {
     Eigen::Vector3d mc = Eigen::Vector3d::Zero();
     for (int k = 0; k < nlinks; ++k) {
       const LinkInfo& L = links[static_cast<std::size_t>(k)];
-      if (link_body[static_cast<std::size_t>(k)] != static_cast<int>(b) || !L.has_inertial) continue;
-      m += L.inertial.mass;
-      mc += L.inertial.mass * (link_in_body_link[static_cast<std::size_t>(k)] * L.inertial.com);
+      if (link_body[static_cast<std::size_t>(k)] != static_cast<int>(b)) continue;
+      m += L.body_inertial.mass;
+      mc += L.body_inertial.mass * (link_in_body_link[static_cast<std::size_t>(k)] * L.body_inertial.com);
     }
     const std::string& lname = links[static_cast<std::size_t>(body_link[b])].name;
     if (!(m > 0.0) || !std::isfinite(m)) {
@@ -190,11 +191,11 @@ void OdePlant::Impl::computeMassProperties() {
     Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
     for (int k = 0; k < nlinks; ++k) {
       const LinkInfo& L = links[static_cast<std::size_t>(k)];
-      if (link_body[static_cast<std::size_t>(k)] != static_cast<int>(b) || !L.has_inertial) continue;
+      if (link_body[static_cast<std::size_t>(k)] != static_cast<int>(b)) continue;
       const Eigen::Isometry3d& T = link_in_body_link[static_cast<std::size_t>(k)];
-      const Eigen::Vector3d d = T * L.inertial.com - com;
-      I += T.linear() * L.inertial.inertia * T.linear().transpose() +
-           L.inertial.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+      const Eigen::Vector3d d = T * L.body_inertial.com - com;
+      I += T.linear() * L.body_inertial.inertia * T.linear().transpose() +
+           L.body_inertial.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
     }
     body_mass[b] = m;
     body_com[b] = com;

@@ -103,6 +103,28 @@ TEST(OdePlant, MergesFixedChildrenWithMassIntoTheirParentBody) {
   EXPECT_TRUE(plant.bodyInertia(0).isApprox(I, 1e-12)) << plant.bodyInertia(0);
 }
 
+TEST(OdePlant, ALinkOffTheChainWeighsOnTheBodyCarryingIt) {
+  // The payload of the test above on a link off the chain (a child of the tool link): the model
+  // lumps it into the carriage's body_inertial, the plant must see the same body as when the
+  // payload sits on the chain's tool link and the plant merges it itself.
+  const std::string payload = R"(<inertial><origin xyz="0 0.2 0" rpy="0.3 0 0"/><mass value="0.5"/>
+                  <inertia ixx="0.002" iyy="0.001" izz="0.003" ixy="0" ixz="0" iyz="0"/></inertial>)";
+  const std::string tool = R"(<link name="tool_link"/>)";
+  std::string on_chain = kRailUrdf, off_chain = kRailUrdf;
+  on_chain.replace(on_chain.find(tool), tool.size(), R"(<link name="tool_link">)" + payload + "</link>");
+  off_chain.replace(off_chain.find(tool), tool.size(),
+                    tool + R"(<joint name="grip" type="fixed"><parent link="tool_link"/><child link="payload"/></joint>
+                    <link name="payload">)" + payload + "</link>");
+  const RobotModel a = RobotModel::fromUrdfString(on_chain, "base_link", "tool_link");
+  const RobotModel b = RobotModel::fromUrdfString(off_chain, "base_link", "tool_link");
+  ASSERT_EQ(b.attachedLinks().size(), 1u);
+  OdePlant pa(a, farSurface()), pb(b, farSurface());
+  ASSERT_EQ(pb.bodyCount(), 1);
+  EXPECT_NEAR(pb.bodyMass(0), 1.5, 1e-15);
+  EXPECT_TRUE(pb.bodyCom(0).isApprox(pa.bodyCom(0), 1e-14)) << pb.bodyCom(0).transpose();
+  EXPECT_TRUE(pb.bodyInertia(0).isApprox(pa.bodyInertia(0), 1e-12)) << pb.bodyInertia(0);
+}
+
 // ---------------------------------------------------------------------------- read-back
 
 void expectBodiesMatchFk(const OdePlant& plant, const RobotModel& model, double tol, double* worst = nullptr) {

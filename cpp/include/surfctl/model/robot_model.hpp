@@ -72,8 +72,13 @@ struct LinkInfo {
   /// Index of the actuated joint whose motion moves this link directly relative to its
   /// parent link, or -1 when the link is attached by a fixed joint (or is the base).
   int joint_index = -1;
-  bool has_inertial = false;
-  LinkInertial inertial;
+  bool has_inertial = false;  ///< the URDF gives this link an <inertial>
+  LinkInertial inertial;       ///< the link's own URDF <inertial> (zero without one)
+  /// The rigid body the dynamics (KDL and the ODE plant) move with this link's frame: its own
+  /// <inertial> with those of the links it carries (attachedLinks(), placed at the passive
+  /// joints' positions) lumped in. Equal to `inertial` when it carries no link with an
+  /// <inertial> (docs/body-model.md, "Links off the chain").
+  LinkInertial body_inertial;
   std::vector<CollisionShape> collisions;
   /// The URDF joint origin that attaches this link to its parent link (identity for the base).
   Eigen::Isometry3d parent_T_link_at_zero = Eigen::Isometry3d::Identity();
@@ -114,6 +119,8 @@ struct AttachedLink {
   Eigen::Isometry3d chain_T_link = Eigen::Isometry3d::Identity();
   std::vector<int> passive_joints;  ///< indices in passiveJoints() on the way from the chain link
   bool has_mass = false;            ///< a URDF <inertial> with mass > 0
+  bool has_inertial = false;        ///< the URDF gives it an <inertial>
+  LinkInertial inertial;            ///< its own <inertial>, in its own frame (zero without one)
   std::vector<CollisionShape> collisions;
   /// Non-empty when the link cannot be placed: a floating or planar joint lies on the way.
   std::string unplaceable;
@@ -150,7 +157,8 @@ class RobotModel {
   /// The joints on the way to the attached links that are not fixed.
   const std::vector<PassiveJoint>& passiveJoints() const;
   /// Hold the named passive joints at the given positions (the others at their defaults, 0
-  /// clamped into their limits; a mimic joint follows its joint) and re-place the attached links.
+  /// clamped into their limits; a mimic joint follows its joint), re-place the attached links
+  /// and re-lump their inertials into their carriers' (LinkInfo::body_inertial).
   /// Throws std::invalid_argument naming the joint: not a passive joint, a mimic joint, a
   /// value that is not finite or outside the joint's limits.
   void setPassiveJointPositions(const std::vector<std::pair<std::string, double>>& positions);
@@ -161,9 +169,9 @@ class RobotModel {
   void setToolOffset(const Eigen::Vector3d& tool_offset);
   /// True when every moving link has an <inertial>; dynamics queries need it.
   bool hasDynamics() const;
-  /// Total mass of the moving links (kg).
+  /// Total mass of the moving links (kg), with the links they carry.
   double movingMass() const;
-  /// Multiply every link's mass and inertia by `factor` (COMs unchanged): a model of the
+  /// Multiply every link's mass and inertia (carried links' too) by `factor` (COMs unchanged): a model of the
   /// same arm that is `factor` times heavier, e.g. the plant of a model-mismatch test
   /// (docs/robustness.md). Throws std::invalid_argument unless factor is finite > 0.
   void scaleMasses(double factor);
