@@ -22,6 +22,21 @@ Eigen::Isometry3d isometryArg(const py::handle& obj, const char* name) {
   T.matrix() = matrixArg(obj, 4, 4, name);
   return T;
 }
+
+// URDF <collision> shapes as dicts: type, pose (4x4 in the link frame), size, mesh_filename.
+py::list shapeDicts(const std::vector<CollisionShape>& shapes) {
+  static const char* const kNames[] = {"sphere", "box", "cylinder", "mesh"};
+  py::list out;
+  for (const CollisionShape& s : shapes) {
+    py::dict d;
+    d["type"] = kNames[static_cast<int>(s.type)];
+    d["pose"] = Eigen::Matrix4d(s.link_T_shape.matrix());
+    d["size"] = Eigen::Vector3d(s.size);
+    d["mesh_filename"] = s.mesh_filename;
+    out.append(d);
+  }
+  return out;
+}
 }  // namespace
 
 void bind_model(py::module_& m) {
@@ -55,6 +70,9 @@ void bind_model(py::module_& m) {
       .def_property_readonly("chain_T_link", [](const AttachedLink& a) { return Eigen::Matrix4d(a.chain_T_link.matrix()); })
       .def_readonly("passive_joints", &AttachedLink::passive_joints)
       .def_readonly("has_mass", &AttachedLink::has_mass)
+      .def_property_readonly(
+          "collision_shapes", [](const AttachedLink& a) { return shapeDicts(a.collisions); },
+          "its URDF <collision> shapes, as RobotModel.collision_shapes gives them (poses in its own frame)")
       .def_readonly("unplaceable", &AttachedLink::unplaceable)
       .def("__repr__", [](const AttachedLink& a) { return "<AttachedLink '" + a.name + "'>"; });
 
@@ -170,17 +188,7 @@ void bind_model(py::module_& m) {
       .def(
           "collision_shapes",
           [](const RobotModel& self, const std::string& link) {
-            static const char* const kNames[] = {"sphere", "box", "cylinder", "mesh"};
-            py::list out;
-            for (const CollisionShape& s : self.links()[self.linkIndex(link)].collisions) {
-              py::dict d;
-              d["type"] = kNames[static_cast<int>(s.type)];
-              d["pose"] = Eigen::Matrix4d(s.link_T_shape.matrix());
-              d["size"] = Eigen::Vector3d(s.size);
-              d["mesh_filename"] = s.mesh_filename;
-              out.append(d);
-            }
-            return out;
+            return shapeDicts(self.links()[static_cast<std::size_t>(self.linkIndex(link))].collisions);
           },
           py::arg("link"),
           "the link's URDF <collision> shapes as dicts: type ('sphere', 'box', 'cylinder', 'mesh'), pose (4x4 in "

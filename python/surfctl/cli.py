@@ -142,7 +142,8 @@ def _write_run_replay(path: Path, log, sim) -> None:
     from .build import urdf_file
     from .replay import write_replay
 
-    write_replay(path, log, sim.model, sim.scene, sim.belt, urdf_path=urdf_file(sim.scenario))
+    write_replay(path, log, sim.model, sim.scene, sim.belt, urdf_path=urdf_file(sim.scenario),
+                 package_paths=sim.scenario.robot.package_paths)
     print(f"replay: {path} (open it in a browser; add #t=SECONDS to open it paused at that time)")
 
 

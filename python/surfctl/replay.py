@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import re
 from pathlib import Path
-from typing import Any, Dict, Optional, Union
+from typing import Any, Dict, Optional, Sequence, Union
 
 import numpy as np
 
@@ -77,7 +77,7 @@ def _round(a: Any, decimals: int) -> list:
 
 def replay_data(log: Log, model: _core.RobotModel, scene: _core.Scene, belt: Optional[_core.BeltZone] = None, *,
                 title: str = "surfctl replay", urdf_path: Optional[str] = None,
-                rate_hz: float = DEFAULT_RATE_HZ) -> Dict[str, Any]:
+                package_paths: Sequence[str] = (), rate_hz: float = DEFAULT_RATE_HZ) -> Dict[str, Any]:
     """Everything the page shows, as JSON-ready data: the scene, the frames and their overlay values."""
     q = np.asarray(log.q, dtype=float)
     if q.ndim != 2 or q.shape[1] != model.dof:
@@ -99,7 +99,8 @@ def replay_data(log: Log, model: _core.RobotModel, scene: _core.Scene, belt: Opt
     # The reference path: the task-space target along Track (the lifted path), thinned like the frames.
     stride = int(rows[1] - rows[0]) if len(rows) > 1 else 1
     reference_rows = np.flatnonzero(track & np.all(np.isfinite(target), axis=1))[::stride]
-    described = scene_description(model, scene, belt, urdf_path, force_scale=_nice_scale(0.1 / max(F_d, 0.1)))
+    described = scene_description(model, scene, belt, urdf_path, force_scale=_nice_scale(0.1 / max(F_d, 0.1)),
+                                  package_paths=package_paths)
     described["notes"] = notes + described["notes"]
     return {
         "format": FORMAT,
@@ -141,11 +142,12 @@ def render_html(data: Dict[str, Any]) -> str:
 
 def write_replay(path: Union[str, Path], log: Log, model: _core.RobotModel, scene: _core.Scene,
                  belt: Optional[_core.BeltZone] = None, *, title: Optional[str] = None,
-                 urdf_path: Optional[str] = None, rate_hz: float = DEFAULT_RATE_HZ) -> Path:
+                 urdf_path: Optional[str] = None, package_paths: Sequence[str] = (),
+                 rate_hz: float = DEFAULT_RATE_HZ) -> Path:
     """Write the replay of `log` to `path` (one HTML file); returns the path."""
     name = log.meta.get("scenario", "")
     data = replay_data(log, model, scene, belt, title=title or f"surfctl replay: {name}".rstrip(": "),
-                       urdf_path=urdf_path, rate_hz=rate_hz)
+                       urdf_path=urdf_path, package_paths=package_paths, rate_hz=rate_hz)
     out = Path(path)
     out.write_text(render_html(data), encoding="utf-8")
     return out
@@ -173,7 +175,8 @@ def write_replay_from_log(log_path: Union[str, Path], out: Union[str, Path],
     model = build_model(s)
     surface = build_surface(s.surface)
     scene = build_scene(s, model, surface, build_body_model(s, model))
-    return write_replay(out, log, model, scene, build_belt(s, surface), urdf_path=urdf_file(s), rate_hz=rate_hz)
+    return write_replay(out, log, model, scene, build_belt(s, surface), urdf_path=urdf_file(s),
+                        package_paths=s.robot.package_paths, rate_hz=rate_hz)
 
 
 def read_replay_data(html: str) -> Dict[str, Any]:

@@ -78,29 +78,48 @@ def _column_major(T: np.ndarray) -> List[float]:
     return _rounded(np.asarray(T).T, 6)
 
 
-def _link_geometry(model: _core.RobotModel, link: str, urdf_path: Optional[str],
-                   notes: List[str]) -> List[Dict[str, Any]]:
-    shapes = []
-    for shape in model.collision_shapes(link):
-        entry = {"type": shape["type"], "pose": _column_major(shape["pose"]), "size": _rounded(shape["size"], 6)}
+def _shapes(link: str, label: str, shapes: Sequence[Dict[str, Any]], link_T: np.ndarray,
+            urdf_path: Optional[str], package_paths: Sequence[str], notes: List[str]) -> List[Dict[str, Any]]:
+    """Drawable entries for `shapes`, posed in chain link `link`'s frame by `link_T` (identity for
+    the link's own shapes, chain_T_link for a carried link's); `label` names the link in notes."""
+    out = []
+    for shape in shapes:
+        pose = link_T @ np.asarray(shape["pose"])
+        entry = {"type": shape["type"], "pose": _column_major(pose), "size": _rounded(shape["size"], 6)}
         if shape["type"] == "mesh":
-            path = resolve_mesh_path(shape["mesh_filename"], urdf_path)
+            path = resolve_mesh_path(shape["mesh_filename"], urdf_path, package_paths)
             if path is None:
-                notes.append(f"link {link!r}: mesh {shape['mesh_filename']!r} not found; drawn by its body spheres")
+                notes.append(f"{label}: mesh {shape['mesh_filename']!r} not found; drawn by the body spheres of {link!r}")
                 continue
             try:
                 vertices, faces = read_mesh_file(path, shape["size"])  # a mesh's size is the URDF's scale
             except (ValueError, OSError) as exc:
-                notes.append(f"link {link!r}: {exc}; drawn by its body spheres")
+                notes.append(f"{label}: {exc}; drawn by the body spheres of {link!r}")
                 continue
             entry.update(type="mesh", positions=_rounded(vertices), indices=faces.ravel().tolist())
-        shapes.append(entry)
+        out.append(entry)
+    return out
+
+
+def _link_geometry(model: _core.RobotModel, index: int, urdf_path: Optional[str], package_paths: Sequence[str],
+                   notes: List[str]) -> List[Dict[str, Any]]:
+    """A chain link's collision shapes and those of the links it carries (docs/body-model.md),
+    all in its frame: the page poses them with the chain link's pose."""
+    link = model.link_names[index]
+    shapes = _shapes(link, f"link {link!r}", model.collision_shapes(link), np.eye(4), urdf_path, package_paths, notes)
+    for a in model.attached_links:
+        if a.chain_link != index or a.unplaceable:  # a link with no pose is a hole of the body model
+            continue
+        shapes += _shapes(link, f"link {a.name!r} (carried by {link!r})", a.collision_shapes,
+                          np.asarray(a.chain_T_link), urdf_path, package_paths, notes)
     return shapes
 
 
 def scene_description(model: _core.RobotModel, scene: _core.Scene, belt: Optional[_core.BeltZone] = None,
-                      urdf_path: Optional[str] = None, force_scale: float = 0.05) -> Dict[str, Any]:
-    """The static scene of a replay as JSON-ready data; ``notes`` lists what could not be drawn as given."""
+                      urdf_path: Optional[str] = None, force_scale: float = 0.05,
+                      package_paths: Sequence[str] = ()) -> Dict[str, Any]:
+    """The static scene of a replay as JSON-ready data; ``notes`` lists what could not be drawn as given.
+    Meshes are found as the body model finds them: ``package_paths`` is the scenario's robot.package_paths."""
     notes: List[str] = []
     links = []
     names = list(model.link_names)
@@ -108,7 +127,8 @@ def scene_description(model: _core.RobotModel, scene: _core.Scene, belt: Optiona
     for s in scene.body_spheres:
         spheres[s.link].append({"center": _rounded(s.center, 6), "radius": round(float(s.radius), 6)})
     for i, name in enumerate(names):
-        links.append({"name": name, "shapes": _link_geometry(model, name, urdf_path, notes), "spheres": spheres[i]})
+        links.append({"name": name, "shapes": _link_geometry(model, i, urdf_path, package_paths, notes),
+                      "spheres": spheres[i]})
     surface = scene.surface
     obstacles = [{"center": _rounded(o.shape.center, 6), "semi_axes": _rounded(o.shape.semi_axes, 6),
                   "rotation": np.round(np.asarray(o.shape.rotation), 9).tolist()} for o in scene.obstacles]

@@ -173,9 +173,72 @@ def test_a_mesh_is_drawn_with_its_urdf_scale(tmp_path):
     urdf.write_text(SCALED_MESH_URDF)
     model = surfctl._core.RobotModel.from_urdf(str(urdf), "base", "arm")
     notes = []
-    (shape,) = replay_scene._link_geometry(model, "arm", str(urdf), notes)
+    (shape,) = replay_scene._link_geometry(model, 1, str(urdf), (), notes)
     assert notes == []
     np.testing.assert_allclose(np.reshape(shape["positions"], (-1, 3)), tri * np.array([2.0, 3.0, 0.5]), atol=1e-6)
+
+
+def _placed(entry) -> np.ndarray:
+    T = np.reshape(entry["pose"], (4, 4)).T  # column-major in the page data
+    return np.reshape(entry["positions"], (-1, 3)) @ T[:3, :3].T + T[:3, 3]
+
+
+def _within(a: np.ndarray, b: np.ndarray, tol: float, samples: int = 300) -> bool:
+    """Every one of `samples` points of a (evenly picked) lies within tol of a point of b."""
+    picked = a[np.linspace(0, len(a) - 1, min(samples, len(a))).astype(int)]
+    return bool((np.linalg.norm(picked[:, None, :] - b[None, :, :], axis=2).min(axis=1) <= tol).all())
+
+
+def test_links_off_the_chain_are_drawn_in_their_carriers_frame():
+    """The Panda with tool link panda_link7: the hand's and the fingers' meshes are drawn with
+    panda_link7 (fingers opened to 3 cm), each where Pinocchio + coal place that geometry in
+    panda_link7's frame (their own URDF and mesh loaders)."""
+    robots = pytest.importorskip("mesh_robots")
+    robot = robots.ROBOTS["panda"]
+    model = surfctl._core.RobotModel.from_urdf(robot.urdf, robot.base_link, "panda_link7")
+    model.set_passive_joint_positions([("panda_finger_joint1", 0.03)])
+    index = list(model.link_names).index("panda_link7")
+    notes = []
+    drawn = replay_scene._link_geometry(model, index, robot.urdf, (), notes)
+    assert notes == []
+    oracle = robots.Oracle(robot.urdf)
+    oracle.place(robots.pin_configuration(oracle, model, np.zeros(model.dof)))
+    expected = [(k, link) for k, link, carrier in robots.body_geometry(oracle, model) if carrier == "panda_link7"]
+    assert {link for _, link in expected} >= {"panda_link7", "panda_hand", "panda_leftfinger", "panda_rightfinger"}
+    assert len(drawn) == len(expected)
+    poses = [np.reshape(e["pose"], (4, 4)).T for e in drawn]  # column-major in the page data
+    for k, link in expected:
+        # Where coal places the geometry, in panda_link7's frame.
+        shape = oracle.geom.geometryObjects[k].geometry
+        lMg = oracle.data.oMf[oracle.model.getFrameId("panda_link7")].inverse() * oracle.gdata.oMg[k]
+        if hasattr(shape, "tri_indices"):
+            truth = np.array(shape.vertices()) @ lMg.rotation.T + lMg.translation
+            placed = [_placed(e) for e in drawn if e["type"] == "mesh"]
+            assert any(_within(truth, p, 2e-5) and _within(p, truth, 2e-5) for p in placed), link
+        else:
+            assert any(np.allclose(T, lMg.homogeneous, atol=2e-6) for T in poses), link
+    # Closed, the fingers' shapes (and only theirs) are drawn elsewhere.
+    model.set_passive_joint_positions([])
+    closed = [np.reshape(e["pose"], (4, 4)).T for e in replay_scene._link_geometry(model, index, robot.urdf, (), [])]
+    moved = sum(not np.allclose(a, b, atol=1e-6) for a, b in zip(poses, closed))
+    assert moved == sum(link.endswith("finger") for _, link in expected) >= 2
+
+
+def test_meshes_are_found_through_the_scenarios_package_paths(tmp_path):
+    tri = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 1]], dtype="<f4")
+    binary = bytearray(80) + np.uint32(1).tobytes() + np.zeros(3, "<f4").tobytes() + tri.tobytes() + bytes(2)
+    (tmp_path / "elsewhere" / "my_arm" / "meshes").mkdir(parents=True)
+    (tmp_path / "elsewhere" / "my_arm" / "meshes" / "a.stl").write_bytes(bytes(binary))
+    (tmp_path / "urdf").mkdir()
+    urdf = tmp_path / "urdf" / "r.urdf"
+    urdf.write_text(SCALED_MESH_URDF.replace('filename="a.stl"', 'filename="package://my_arm/meshes/a.stl"'))
+    model = surfctl._core.RobotModel.from_urdf(str(urdf), "base", "arm")
+    notes = []
+    assert replay_scene._link_geometry(model, 1, str(urdf), (), notes) == []
+    assert len(notes) == 1 and "package://my_arm/meshes/a.stl" in notes[0], notes
+    notes = []
+    (shape,) = replay_scene._link_geometry(model, 1, str(urdf), [str(tmp_path / "elsewhere")], notes)
+    assert notes == [] and shape["type"] == "mesh"
 
 
 def resource_urls(html: str):
