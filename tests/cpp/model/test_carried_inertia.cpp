@@ -11,6 +11,7 @@
 
 #include "surfctl/model/robot_data.hpp"
 #include "surfctl/model/robot_model.hpp"
+#include "test_support.hpp"
 
 namespace surfctl {
 namespace {
@@ -129,6 +130,17 @@ TEST(CarriedInertia, ALinkBehindAFloatingJointIsNotLumped) {
   const RobotModel m = RobotModel::fromUrdfString(urdf, "base", "wrist");
   EXPECT_NEAR(m.links().back().body_inertial.mass, 0.4 + 0.7 + 0.15, 1e-15);
   expectSameDynamics(m, onChain(0.0), 1e-12);
+}
+
+TEST(CarriedInertia, ThePa10CarriesNothingAndKeepsItsInertialsBitForBit) {
+  // Why the paper run is unchanged: no link off the chain, every body inertial is the link's own.
+  const RobotModel m = test::pa10();
+  EXPECT_TRUE(m.attachedLinks().empty());
+  for (const LinkInfo& link : m.links()) {
+    EXPECT_EQ(link.body_inertial.mass, link.inertial.mass) << link.name;
+    EXPECT_TRUE(link.body_inertial.com == link.inertial.com) << link.name;
+    EXPECT_TRUE(link.body_inertial.inertia == link.inertial.inertia) << link.name;
+  }
 }
 
 }  // namespace
