@@ -4,8 +4,9 @@ evaluated at the period's start and at its predicted midpoint, against the ODE p
 sub-steps) and the model's own rigid-body dynamics integrated by RK4. The states are synthetic
 full reversals — every PA10 joint at 0.3–0.97 u_max, the destination on the other side, a stiff
 π2 so that the guard's y reverses the rates within one period — the case the midpoint does not
-cover. The last table emulates the guard term that would: q̇ + T y within ±(1 − m − e ρ) u_max,
-ρ = max_j |T y_j| / u_max,j (not in the controller). Usage: python bench/held_torque.py [trials]"""
+cover. The misses are measured with the guard's change term off (e = 0); the last table runs the
+controller's own term, q̇ + T y within ±(1 − m − e ρ) u_max, ρ = max_j |T y_j| / u_max,j
+(`rate_guard_change_margin`), for several e. Usage: python bench/held_torque.py [trials]"""
 import sys
 
 import numpy as np
@@ -48,21 +49,32 @@ def reversals(sim, trials, seed=7):
         yield q, qd, q + 0.4 * side
 
 
+def controller_for(sim, e):
+    """The paper's dynamic controller in free space with a stiff π2 and change term e."""
+    params = sim.params.copy()
+    params.pi2 = 1000.0
+    params.contact_stiffness = params.contact_damping = 0.0  # free space
+    params.rate_guard_change_margin = e
+    return _core.DynamicController(sim.model, sim.scene, None, params), params
+
+
+def step(controller, q, qd, q_d):
+    zero = np.zeros(len(q))
+    return controller.step(_core.NavigationMode.A, q, qd, q_d, zero, zero, np.zeros(3))
+
+
 def main(trials):
     sim = surfctl.Simulation(surfctl.load_scenario("paper"))
     model, surface = sim.model, sim.surface
     u = np.asarray(model.velocity_limits)
-    params = sim.params.copy()
-    params.pi2 = 1000.0
-    params.contact_stiffness = params.contact_damping = 0.0  # free space
-    controller = _core.DynamicController(model, sim.scene, None, params)
-    T, m = params.period, params.rate_guard_margin
-    zero = np.zeros(len(u))
+    controller, params = controller_for(sim, 0.0)
+    T = params.period
     misses = {"start": [], "midpoint": []}
-    emulated = {e: 0.0 for e in (0.0, 0.02, 0.03)}
+    term = {e: 0.0 for e in (0.0, 0.02, 0.03)}
+    term_controllers = {e: controller_for(sim, e)[0] for e in term}
     used = 0
     for q, qd, q_d in reversals(sim, trials):
-        _, d = controller.step(_core.NavigationMode.A, q, qd, q_d, zero, zero, np.zeros(3))
+        _, d = step(controller, q, qd, q_d)
         if d.status != _core.ControlStatus.OK:
             continue  # a posture outside the valid set: the safe torque, not the law
         used += 1
@@ -79,20 +91,19 @@ def main(trials):
                 row.append(np.max(np.abs(plant.qd - (qd + T * y)) / u))
             row.append(np.max(np.abs(rk4_rate(model, q, qd, tau, T) - (qd + T * y)) / u))
             misses[name].append(row)
-        for e in emulated:
-            limit = (1.0 - m - e * rho) * u
-            ye = np.clip(y, (-limit - qd) / T, (limit - qd) / T)
+        for e, c in term_controllers.items():
+            tau, _ = step(c, q, qd, q_d)
             plant = _core.OdePlant(model, surface, stiffness=100.0, substeps=5)
             plant.set_state(q, qd)
-            plant.step(model.inverse_dynamics(q + 0.5 * T * qd + 0.125 * T * T * ye, qd + 0.5 * T * ye, ye))
-            emulated[e] = max(emulated[e], float(np.max(np.abs(plant.qd) / u)))
+            plant.step(np.asarray(tau))
+            term[e] = max(term[e], float(np.max(np.abs(plant.qd) / u)))
     print(f"{used} full reversals ({trials} drawn), T = {T} s: max over trials and joints of |q̇(T) − (q̇ + T y)| / u_max")
     print(f"{'torque':<10} {'max rho':>8} {'ODE 5':>8} {'ODE 50':>8} {'RK4':>8}")
     for name, rows in misses.items():
         r = np.max(np.asarray(rows), axis=0)
         print(f"{name:<10} {r[0]:8.3f} {r[1]:8.4f} {r[2]:8.4f} {r[3]:8.4f}")
-    print("emulated guard term, midpoint torque, ODE 5 sub-steps: max |q̇| / u_max at the period's end")
-    for e, worst in emulated.items():
+    print("the controller's change term (midpoint torque, ODE 5 sub-steps): max |q̇| / u_max at the period's end")
+    for e, worst in term.items():
         print(f"  e = {e:<5} {worst:.4f}")
 
 

@@ -103,6 +103,8 @@ void bind_control(py::module_& m) {
                      "evaluate M, C qd, G at the period's predicted midpoint state (the torque is held)")
       .def_readwrite("rate_guard", &DynamicControllerParams::rate_guard)
       .def_readwrite("rate_guard_margin", &DynamicControllerParams::rate_guard_margin)
+      .def_readwrite("rate_guard_change_margin", &DynamicControllerParams::rate_guard_change_margin,
+                     "e: the guard's box shrinks by e * max_j |T y_j| / u_max_j")
       .def_readwrite("period", &DynamicControllerParams::period, "s")
       .def_readwrite("contact_speed_guard", &DynamicControllerParams::contact_speed_guard)
       .def_readwrite("contact_stiffness", &DynamicControllerParams::contact_stiffness, "N/m")
@@ -114,7 +116,7 @@ void bind_control(py::module_& m) {
       .def("__repr__", [](const py::object& self) {
         return fieldRepr(self, "DynamicControllerParams",
                          {"pi2", "cross_gain", "cross_term", "cross_epsilon", "fd_step", "compensate_contact",
-                          "midpoint_torque", "rate_guard", "rate_guard_margin", "period", "contact_speed_guard", "contact_stiffness",
+                          "midpoint_torque", "rate_guard", "rate_guard_margin", "rate_guard_change_margin", "period", "contact_speed_guard", "contact_stiffness",
                           "contact_damping", "contact_braking", "force_adaptation",
                           "kinematic"});
       });

@@ -32,7 +32,7 @@ NAVIGATION_PARAMETERS = {name: name for name in (
     "singularity_avoidance", "manipulability_floor", "manipulability_range")}
 KINEMATIC_PARAMETERS = {"k1": "k1", "eps_D": "destination_regularization", "belt_entry_fraction": "belt_entry_fraction"}
 DYNAMIC_PARAMETERS = {name: name for name in (
-    "pi2", "cross_gain", "cross_epsilon", "fd_step", "compensate_contact", "rate_guard", "rate_guard_margin")}
+    "pi2", "cross_gain", "cross_epsilon", "fd_step", "compensate_contact", "rate_guard", "rate_guard_margin", "rate_guard_change_margin")}
 
 
 def rpy_matrix(rpy: Sequence[float]) -> np.ndarray:

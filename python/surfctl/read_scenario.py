@@ -289,9 +289,11 @@ def _read_task(data: Any, source: Optional[str]) -> TaskSpec:
 
 _CONTROLLER_FLOATS_POSITIVE = ("k1", "eps_D", "kappa", "obstacle_influence", "joint_limit_influence",
                                "manipulability_range", "pi2", "cross_epsilon", "fd_step")
-_CONTROLLER_FLOATS_NONNEG = ("w_h", "manipulability_floor", "cross_gain", "rate_guard_margin")
+_CONTROLLER_FLOATS_NONNEG = ("w_h", "manipulability_floor", "cross_gain", "rate_guard_margin", "rate_guard_change_margin")
 _CONTROLLER_BOOLS = ("log_reshape", "singularity_avoidance", "compensate_contact", "rate_guard")
 
+
+_DEFAULT_RATE_GUARD_MARGIN = 0.02  # DynamicControllerParams::rate_guard_margin, for the combined bound
 
 _CONTROLLER_GAIN_MAX = {"k1": 1000.0, "pi2": 1000.0, "kappa": 20.0}
 
@@ -322,6 +324,9 @@ def _read_controller(data: Any, source: Optional[str]) -> ControllerSpec:
     check_interval("controller.joint_limit_influence", kw["joint_limit_influence"], source, lambda v: v <= 1.0,
                    "in (0, 1]")
     check_interval("controller.rate_guard_margin", kw["rate_guard_margin"], source, lambda v: v < 1.0, "in [0, 1)")
+    margin = kw["rate_guard_margin"] if kw["rate_guard_margin"] is not None else _DEFAULT_RATE_GUARD_MARGIN
+    check_interval("controller.rate_guard_change_margin", kw["rate_guard_change_margin"], source,
+                   lambda v: margin + 2.0 * v < 1.0, ">= 0 with rate_guard_margin + 2 * it < 1")
     # Upper bounds on the gains: beyond them the 400 Hz loop cannot realize the law (k1 and pi2
     # in 1/s against a 2.5 ms period) or φ's powers overflow (kappa); docs/bad-input.md.
     for k, top in _CONTROLLER_GAIN_MAX.items():

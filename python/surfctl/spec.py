@@ -164,6 +164,7 @@ class ControllerSpec:
     compensate_contact: Optional[bool] = None
     rate_guard: Optional[bool] = None
     rate_guard_margin: Optional[float] = None
+    rate_guard_change_margin: Optional[float] = None
     force_adaptation: bool = False           #: the outer force loop (docs/force.md); needs type = dynamic
 
 

@@ -27,6 +27,13 @@ void DynamicControllerParams::validate() const {
     throw std::invalid_argument("DynamicControllerParams: rate_guard_margin = " + formatNumber(rate_guard_margin) +
                                 ", expected a value in [0, 1)");
   }
+  // ρ ≤ 2 after the first clamp, so 1 − m − 2e > 0 keeps the shrunken box non-empty.
+  if (!std::isfinite(rate_guard_change_margin) || rate_guard_change_margin < 0.0 ||
+      rate_guard_margin + 2.0 * rate_guard_change_margin >= 1.0) {
+    throw std::invalid_argument("DynamicControllerParams: rate_guard_change_margin = " +
+                                formatNumber(rate_guard_change_margin) +
+                                ", expected a value >= 0 with rate_guard_margin + 2 * it < 1");
+  }
   for (const auto& [field, v] : {std::pair<const char*, double>{"contact_stiffness", contact_stiffness},
                                  {"contact_damping", contact_damping}}) {
     if (!std::isfinite(v) || v < 0.0) {
@@ -109,6 +116,23 @@ void DynamicController::toolKinematics(const Eigen::Ref<const Eigen::VectorXd>& 
 // n_q = J_vᵀ N, is kept within the braking profile toward the surface and within ±v_c in
 // contact (contact_speed_bound.hpp), inside the guard's box. Far from the surface the profile
 // cannot bind and M is not needed.
+int DynamicController::clampToRateBox(const Eigen::Ref<const Eigen::VectorXd>& qd, double fraction,
+                                      Eigen::VectorXd& y) {
+  const Eigen::VectorXd& u_max = kin_.velocityLimit();
+  const double T = params_.period;
+  int clamped = 0;
+  for (int i = 0; i < dof(); ++i) {
+    const double limit = fraction * u_max[i];
+    guard_lo_[i] = (-limit - qd[i]) / T;
+    guard_hi_[i] = (limit - qd[i]) / T;
+    if (y[i] < guard_lo_[i] || y[i] > guard_hi_[i]) {
+      y[i] = std::min(std::max(y[i], guard_lo_[i]), guard_hi_[i]);
+      ++clamped;
+    }
+  }
+  return clamped;
+}
+
 void DynamicController::boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& q,
                                           const Eigen::Ref<const Eigen::VectorXd>& qd) {
   const std::optional<BeltZone>& belt = kin_.navigation().belt();
@@ -231,13 +255,14 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
   d.contact_speed_limit = std::numeric_limits<double>::infinity();
   if (params_.rate_guard) {
     const double T = params_.period;
-    for (int i = 0; i < n; ++i) {
-      const double limit = (1.0 - params_.rate_guard_margin) * u_max[i];
-      guard_lo_[i] = (-limit - qd[i]) / T;
-      guard_hi_[i] = (limit - qd[i]) / T;
-      if (d.y[i] < guard_lo_[i] || d.y[i] > guard_hi_[i]) {
-        d.y[i] = std::min(std::max(d.y[i], guard_lo_[i]), guard_hi_[i]);
-        ++d.guarded;
+    d.guarded = clampToRateBox(qd, 1.0 - params_.rate_guard_margin, d.y);
+    if (params_.rate_guard_change_margin > 0.0) {
+      // ρ from the already clamped y (≤ 2): the shrink follows the change the guard lets through.
+      double rho = 0.0;
+      for (int i = 0; i < n; ++i) rho = std::max(rho, std::abs(T * d.y[i]) / u_max[i]);
+      if (rho > 0.0) {
+        const double fraction = 1.0 - params_.rate_guard_margin - params_.rate_guard_change_margin * rho;
+        d.guarded = std::max(d.guarded, clampToRateBox(qd, fraction, d.y));
       }
     }
     if (params_.contact_speed_guard && (params_.contact_stiffness > 0.0 || params_.contact_damping > 0.0) &&

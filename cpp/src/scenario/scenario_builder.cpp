@@ -354,6 +354,7 @@ DynamicControllerParams buildControllerParams(const ScenarioSpec& s) {
   set(p.compensate_contact, c.compensate_contact);
   set(p.rate_guard, c.rate_guard);
   set(p.rate_guard_margin, c.rate_guard_margin);
+  set(p.rate_guard_change_margin, c.rate_guard_change_margin);
   p.period = s.plant.period;
   if (c.force_adaptation) {
     p.force_adaptation.enabled = true;

@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "surfctl/control/dynamic_controller.hpp"
 #include "surfctl/model/format.hpp"
 #include "control_points.hpp"
 #include "toml_fields.hpp"
@@ -348,7 +349,7 @@ ControllerSpec parseController(const Context& c, const toml::node* node) {
   const Table t(c, "controller", node,
                 {"type", "nav_form", "cross_term", "belt_entry_fraction", "workspace_margin", "k1", "eps_D", "kappa",
                  "obstacle_influence", "joint_limit_influence", "manipulability_range", "pi2", "cross_epsilon",
-                 "fd_step", "w_h", "manipulability_floor", "cross_gain", "rate_guard_margin", "log_reshape",
+                 "fd_step", "w_h", "manipulability_floor", "cross_gain", "rate_guard_margin", "rate_guard_change_margin", "log_reshape",
                  "singularity_avoidance", "compensate_contact", "rate_guard", "force_adaptation"});
   ControllerSpec s;
   s.type = t.choice("type", "dynamic", {"dynamic", "kinematic"});
@@ -367,6 +368,7 @@ ControllerSpec parseController(const Context& c, const toml::node* node) {
   s.manipulability_floor = t.numOpt("manipulability_floor", Range::NonNegative);
   s.cross_gain = t.numOpt("cross_gain", Range::NonNegative);
   s.rate_guard_margin = t.numOpt("rate_guard_margin", Range::NonNegative);
+  s.rate_guard_change_margin = t.numOpt("rate_guard_change_margin", Range::NonNegative);
   s.log_reshape = t.booleanOpt("log_reshape");
   s.singularity_avoidance = t.booleanOpt("singularity_avoidance");
   s.compensate_contact = t.booleanOpt("compensate_contact");
@@ -392,6 +394,11 @@ ControllerSpec parseController(const Context& c, const toml::node* node) {
   if (s.rate_guard_margin && *s.rate_guard_margin >= 1.0) {
     c.fail("controller.rate_guard_margin", "got " + formatNumber(*s.rate_guard_margin) +
                                                ", expected a number in [0, 1)");
+  }
+  if (s.rate_guard_change_margin &&
+      s.rate_guard_margin.value_or(DynamicControllerParams{}.rate_guard_margin) + 2.0 * *s.rate_guard_change_margin >= 1.0) {
+    c.fail("controller.rate_guard_change_margin", "got " + formatNumber(*s.rate_guard_change_margin) +
+                                                      ", expected a number >= 0 with rate_guard_margin + 2 * it < 1");
   }
   // read_scenario._CONTROLLER_GAIN_MAX: beyond these the 400 Hz loop cannot realize the law.
   const auto at_most = [&](const char* key, const std::optional<double>& v, double top, const char* interval) {

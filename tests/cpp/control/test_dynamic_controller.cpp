@@ -173,6 +173,48 @@ TEST(DynamicController, RateGuardKeepsTheNextRateInsideTheLimit) {
   EXPECT_EQ(tau_a, tau_b);
 }
 
+TEST(DynamicController, RateGuardShrinksItsBoxWithTheCommandedChange) {
+  // Every joint near its limit, the destination behind it and a stiff π2: the guard lets the
+  // rates reverse within one period (ρ ≈ 2); the change term then aims at (1 − m − e ρ) u_max.
+  RobotModel model = test::pa10();
+  const Scene scene;
+  DynamicControllerParams params;
+  params.pi2 = 1000.0;
+  DynamicControllerParams without = params;
+  without.rate_guard_change_margin = 0.0;
+  DynamicController with_term(model, scene, std::nullopt, params), plain(model, scene, std::nullopt, without);
+  const Eigen::VectorXd u_max = model.velocityLimit();
+  const Eigen::VectorXd q = bentConfiguration(), zero = Eigen::VectorXd::Zero(7);
+  const Eigen::VectorXd qd = 0.9 * u_max;
+  const Eigen::VectorXd q_d = q - Eigen::VectorXd::Constant(7, 0.4);
+  const double T = params.period, m = params.rate_guard_margin, e = params.rate_guard_change_margin;
+  Eigen::VectorXd tau(7);
+  const Eigen::VectorXd y_plain = plain.step(NavigationMode::A, q, qd, q_d, zero, zero, Eigen::Vector3d::Zero(), tau).y;
+  const DynamicDiagnostics& d = with_term.step(NavigationMode::A, q, qd, q_d, zero, zero, Eigen::Vector3d::Zero(), tau);
+  ASSERT_EQ(d.status, ControlStatus::Ok);
+  const double rho_plain = (T * y_plain.array().abs() / u_max.array()).maxCoeff();
+  ASSERT_GT(rho_plain, 1.5);  // a reversal: without the term the box lets it through whole
+  double rho = 0.0;
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_LE(std::abs(qd[i] + T * y_plain[i]), (1.0 - m) * u_max[i] * (1.0 + 1e-12)) << "joint " << i;
+    rho = std::max(rho, std::abs(T * y_plain[i]) / u_max[i]);
+  }
+  const double fraction = 1.0 - m - e * rho;
+  bool shrunk = false;
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_LE(std::abs(qd[i] + T * d.y[i]), fraction * u_max[i] * (1.0 + 1e-12)) << "joint " << i;
+    shrunk = shrunk || std::abs(qd[i] + T * d.y[i]) < std::abs(qd[i] + T * y_plain[i]) - 1e-9;
+  }
+  EXPECT_TRUE(shrunk);
+  EXPECT_THROW(
+      [] {
+        DynamicControllerParams bad;
+        bad.rate_guard_change_margin = 0.5;
+        bad.validate();
+      }(),
+      std::invalid_argument);
+}
+
 TEST(DynamicController, ClosedLoopOnTheDoubleIntegratorConvergesInsideTheRateLimits) {
   // Computed torque turns the arm into q̈ = y; drive that from rest to a destination
   // 0.8 rad away in every joint. The rates must stay inside u_max at every step and z, ξ

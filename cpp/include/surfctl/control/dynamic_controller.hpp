@@ -56,6 +56,12 @@ struct DynamicControllerParams {
   /// measured to be too little (a 1.0002 ratio found by tests/python/test_property_runs.py);
   /// 1 % held there with 0.5 % to spare; 2 % is the default.
   double rate_guard_margin = 0.02;
+  /// e: the guard's box shrinks further by e·ρ·u_max, ρ = max_j |T y_j| / u_max,j the
+  /// period's largest commanded rate change. The midpoint torque leaves a second-order miss
+  /// that grows with the change (2.5 % of u_max measured where every joint reverses at once,
+  /// ρ ≈ 2: bench/held_torque.py); in steady saturated motion ρ ≈ 0 and this costs nothing
+  /// (docs/navigation.md §3, "The held torque"). 0 turns it off.
+  double rate_guard_change_margin = 0.02;
   double period = 0.0025;          ///< T, s (the control period the guard looks ahead)
   /// The contact part of the guard (contact_speed_bound.hpp), on with the guard: it bounds the
   /// tool's normal speed near and in contact so that the contact force's change within a period
@@ -126,6 +132,9 @@ class DynamicController {
   int dof() const { return model().dof(); }
 
  private:
+  /// Sets the guard's box to q̇ + T y ∈ ±fraction·u_max, clamps y into it, returns how many
+  /// components it moved.
+  int clampToRateBox(const Eigen::Ref<const Eigen::VectorXd>& qd, double fraction, Eigen::VectorXd& y);
   void boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
   /// FK at q (into data_) and the tool Jacobian J6_, computed at most once per step: the
   /// contact-speed bound and the contact compensation both need them at the same q.

@@ -144,6 +144,7 @@ struct ControllerSpec {
   std::optional<double> pi2, cross_gain, cross_epsilon, fd_step;
   std::optional<bool> compensate_contact, rate_guard;
   std::optional<double> rate_guard_margin;
+  std::optional<double> rate_guard_change_margin;  ///< e of the guard's change term (docs/navigation.md §3)
   bool force_adaptation = false;       ///< the outer force loop (docs/force.md); needs type = dynamic
 };
 
