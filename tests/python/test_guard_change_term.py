@@ -58,4 +58,4 @@ def test_the_change_term_keeps_every_joint_below_the_limit(sim):
     assert sim.params.rate_guard_change_margin == pytest.approx(0.02)
     worst = worst_rate_ratio(sim, sim.params.rate_guard_change_margin)
     assert worst <= 1.0
-    assert worst <= 0.975  # regression bound; measured 0.9664 (emulated before it was built)
+    assert worst <= 0.975  # regression bound; measured 0.9664

@@ -99,7 +99,8 @@ def test_the_start_point_torque_breaks_the_limit_the_midpoint_torque_keeps(paper
     """ellipsoid-paper-raster's approach (mode A, no contact): where the saturated set toggles, the
     guard lets T y span most of the rate range in one period. The torque held over that period,
     evaluated at its start, misses q̇ + T y by ~2.7 % of u_max and j1 reaches 1.0027 u_max
-    (measured); evaluated at the period's midpoint (the default) the run stays at 0.9857
+    (measured; the guard's change term off too, since it alone also covers this case: 0.9804);
+    evaluated at the period's midpoint (the default) the run stays below 0.99
     (docs/navigation.md §3, "The held torque"). The claim can fail: here it does, on purpose."""
     import surfctl.simulation as simulation_module
 
@@ -108,6 +109,7 @@ def test_the_start_point_torque_breaks_the_limit_the_midpoint_torque_keeps(paper
     def start_point(s):
         p = build_params(s)
         p.midpoint_torque = False
+        p.rate_guard_change_margin = 0.0
         return p
 
     case = ("ellipsoid-paper", "raster")
