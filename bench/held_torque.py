@@ -7,12 +7,16 @@ full reversals — every PA10 joint at 0.3–0.97 u_max, the destination on the 
 cover. The misses are measured with the guard's change term off (e = 0); the last table runs the
 controller's own term, q̇ + T y within ±(1 − m − e ρ) u_max, ρ = max_j |T y_j| / u_max,j
 (`rate_guard_change_margin`), for several e. Usage: python bench/held_torque.py [trials]"""
+import pathlib
 import sys
 
 import numpy as np
 
-import surfctl
-from surfctl import _core
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
+
+import surfctl  # noqa: E402
+from surfctl import _core  # noqa: E402
+from test_guard_change_term import reversals  # noqa: E402  (the same synthetic states as the test)
 
 T_STEPS_RK4 = 100
 
@@ -34,19 +38,6 @@ def rk4_rate(model, q, qd, tau, period, steps=T_STEPS_RK4):
         k4 = f(x + h * k3)
         x = x + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
     return x[len(q):]
-
-
-def reversals(sim, trials, seed=7):
-    """(q, q̇, q_d) with every joint moving towards the side opposite its destination."""
-    model = sim.model
-    lo, hi = (np.asarray(a) for a in model.position_limits)
-    u = np.asarray(model.velocity_limits)
-    rng = np.random.default_rng(seed)
-    for _ in range(trials):
-        q = lo + (hi - lo) * (0.1 + 0.8 * rng.random(len(u)))
-        side = np.where(rng.random(len(u)) < 0.5, 1.0, -1.0)
-        qd = -side * (0.3 + 0.67 * rng.random(len(u))) * u
-        yield q, qd, q + 0.4 * side
 
 
 def controller_for(sim, e):
@@ -73,7 +64,7 @@ def main(trials):
     term = {e: 0.0 for e in (0.0, 0.02, 0.03)}
     term_controllers = {e: controller_for(sim, e)[0] for e in term}
     used = 0
-    for q, qd, q_d in reversals(sim, trials):
+    for q, qd, q_d in reversals(model, trials):
         _, d = step(controller, q, qd, q_d)
         if d.status != _core.ControlStatus.OK:
             continue  # a posture outside the valid set: the safe torque, not the law

@@ -1,8 +1,8 @@
 """The rate guard's change term (docs/navigation.md §3, "The held torque") on synthetic full
 reversals of every PA10 joint: with a stiff π2 the guard lets the rates reverse within one
 period; the midpoint torque alone then leaves the ODE plant above u_max on some joint, and the
-term shrinking the box by e·ρ·u_max keeps every joint below it. The same states as
-bench/held_torque.py (seed 7), fewer of them."""
+term shrinking the box by e·ρ·u_max keeps every joint below it. bench/held_torque.py
+imports `reversals` from here, so both measure the same states."""
 import numpy as np
 import pytest
 
@@ -13,6 +13,7 @@ TRIALS = 40
 
 
 def reversals(model, trials, seed=7):
+    """(q, q̇, q_d): every joint moving at 0.3–0.97 u_max towards the side opposite its destination."""
     lo, hi = (np.asarray(a) for a in model.position_limits)
     u = np.asarray(model.velocity_limits)
     rng = np.random.default_rng(seed)
