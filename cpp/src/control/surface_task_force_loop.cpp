@@ -16,8 +16,7 @@ namespace {
 constexpr int kShiftIterations = 3;
 }  // namespace
 
-double SurfaceTaskController::bodyDepthLimit(const Eigen::Ref<const Eigen::VectorXd>& q, double penetration,
-                                            const Eigen::Vector3d& normal) {
+double SurfaceTaskController::bodyDepthLimit(double penetration, const Eigen::Vector3d& normal) {
   // The body-to-surface clearances of the navigation function's last evaluation (one period
   // old; pairs beyond its influence distance are +inf, and so is the bound then). Pressing
   // deeper by Δ moves q by J_v⁺ (−N) Δ, so a clearance c falls by s Δ, s = ∇_q c · J_v⁺ N;
@@ -31,8 +30,7 @@ double SurfaceTaskController::bodyDepthLimit(const Eigen::Ref<const Eigen::Vecto
   if (nearest < 0 || !std::isfinite(cq.value(nearest))) return std::numeric_limits<double>::infinity();
   double sensitivity = 1.0;
   if (cq.exact(nearest)) {
-    model_->forwardKinematics(data_, q);
-    model_->toolJacobian(data_, J6_);
+    model_->toolJacobian(data_, J6_);  // data_ holds the kinematics at q (adaptForce)
     Jv_ = J6_.topRows<3>();
     const Eigen::Matrix3d JJt = Jv_ * Jv_.transpose();
     const Eigen::Vector3d w = JJt.ldlt().solve(normal);
@@ -51,7 +49,7 @@ void SurfaceTaskController::adaptForce(const Eigen::Ref<const Eigen::VectorXd>& 
     // An exact zero is a dropped-out sensor (docs/force.md §3); the loop freezes on it.
     const bool valid = force.allFinite() && !(force.array() == 0.0).all();
     const double f = -force.dot(bs.projection.normal);  // the sensed pressing force along N
-    force_.setBodyDepthLimit(bodyDepthLimit(q, bs.penetration, bs.projection.normal));
+    force_.setBodyDepthLimit(bodyDepthLimit(bs.penetration, bs.projection.normal));
     const double eps = force_.update(bs.penetration, f, valid).eps_d;
     if (belt_.setEpsD(eps)) dyn_.kinematic().navigation().setBeltDepth(eps);
   }

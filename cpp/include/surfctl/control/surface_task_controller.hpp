@@ -121,8 +121,9 @@ class SurfaceTaskController {
   void advance(double t, const Eigen::Ref<const Eigen::VectorXd>& q);
   // surface_task_force_loop.cpp: adapt the depth, then move the reference to it.
   void adaptForce(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& force);
-  // The deepest ε_d the body's clearance to the surface allows (ForceAdaptation::setBodyDepthLimit).
-  double bodyDepthLimit(const Eigen::Ref<const Eigen::VectorXd>& q, double penetration, const Eigen::Vector3d& normal);
+  // The deepest ε_d the body's clearance to the surface allows (ForceAdaptation::setBodyDepthLimit);
+  // reads the kinematics at the measured q that adaptForce has just put in data_.
+  double bodyDepthLimit(double penetration, const Eigen::Vector3d& normal);
 
   std::shared_ptr<const RobotModel> model_;
   RobotData data_;  // for the tip's belt level
