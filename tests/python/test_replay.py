@@ -148,8 +148,7 @@ def test_a_dae_mesh_of_a_real_robot_is_drawn():
     collision ones) is readable by the replay's reader."""
     robots = pytest.importorskip("mesh_robots")
     meshes = sorted((Path(robots.ROBOTS_DIR) / "panda_description" / "meshes").rglob("*.dae"))
-    if not meshes:
-        pytest.skip("no DAE mesh in this example-robot-data")
+    assert meshes, "example-robot-data (the test extra) must ship the Panda's DAE meshes"
     v, f = read_mesh_file(meshes[0])
     assert len(v) > 0 and len(f) > 0 and f.max() < len(v)
 
