@@ -5,7 +5,7 @@
 
 The reference is the paper run (paper.toml) with 50 `dWorldStep` sub-steps per 2.5 ms
 period (h = 0.05 ms). Every option is the same run with its plant settings changed
-(`plant.substeps`, `plant.joint_erp`), compared step by step with the reference:
+(`plant.substeps`, `plant.joint_erp`, `plant.gyroscopic`), compared step by step with the reference:
 
 - joint error: max over the run and RMS of |q_i(t) − q_i,ref(t)| (rad), over every logged
   step both runs have;
@@ -19,7 +19,8 @@ period (h = 0.05 ms). Every option is the same run with its plant settings chang
   q0 = (0.2, 1, 0.3, −0.9, 0.5, 1.2, 0), τ = 0, 800 periods), max |E − E0| / max KE;
 - the wall time of the run (machine-dependent: compare within one table only).
 
-An option is "label=key:value,key:value" (`--option 2erp=substeps:2,joint_erp:0.2`);
+An option is "label=key:value,key:value" (`--option 2erp=substeps:2,joint_erp:0.2`,
+`--option "1 ODE=substeps:1,gyroscopic:ode_implicit"`);
 `--options 5,3,2,1` is shorthand for sub-step counts only.
 """
 from __future__ import annotations
@@ -58,7 +59,10 @@ def free_swing_drift(settings: dict) -> float:
     T[:3, :3] = np.eye(3) + np.sin(0.3) * K + (1 - np.cos(0.3)) * K @ K  # Rodrigues: 0.3 rad about the axis
     T[:3, 3] = [0.1, -0.8, -0.5]
     model.base_placement = T
-    plant = _core.OdePlant(model, _core.Sphere([50.0, 50.0, 50.0], 0.1), **settings)
+    options = dict(settings)
+    if "gyroscopic" in options:
+        options["gyroscopic"] = getattr(_core.GyroscopicTerm, options["gyroscopic"].upper())
+    plant = _core.OdePlant(model, _core.Sphere([50.0, 50.0, 50.0], 0.1), **options)
     plant.set_state(np.array([0.2, 1.0, 0.3, -0.9, 0.5, 1.2, 0.0]), np.zeros(7))
     e0 = plant.kinetic_energy + plant.potential_energy
     max_ke = max_de = 0.0
@@ -78,7 +82,7 @@ def parse_option(text: str):
     settings = {}
     for item in body.split(","):
         key, value = item.split(":")
-        settings[key] = int(value) if key == "substeps" else float(value)
+        settings[key] = int(value) if key == "substeps" else value if key == "gyroscopic" else float(value)
     return label, settings
 
 

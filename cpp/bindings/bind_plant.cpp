@@ -47,6 +47,10 @@ const char* eventTypeName(PlantEventType t) {
 }
 
 void bindOptions(py::module_& m) {
+  py::enum_<GyroscopicTerm>(m, "GyroscopicTerm",
+                            "MIDPOINT: the energy-keeping midpoint rule (default); ODE_IMPLICIT: ODE's own step")
+      .value("MIDPOINT", GyroscopicTerm::Midpoint)
+      .value("ODE_IMPLICIT", GyroscopicTerm::OdeImplicit);
   py::class_<OdePlantOptions>(m, "OdePlantOptions",
                               "Options of OdePlant; keyword-constructible, e.g. OdePlantOptions(stiffness=500.0). "
                               "Validated when the plant is built.")
@@ -65,6 +69,7 @@ void bindOptions(py::module_& m) {
       .def_readwrite("quick_step_iterations", &OdePlantOptions::quick_step_iterations)
       .def_readwrite("joint_damping", &OdePlantOptions::joint_damping, "viscous joint damping, >= 0")
       .def_readwrite("joint_erp", &OdePlantOptions::joint_erp, "ODE ERP of the joint constraints, (0, 1]")
+      .def_readwrite("gyroscopic", &OdePlantOptions::gyroscopic, "how the bodies' gyroscopic torque is integrated")
       .def_readwrite("noise_seed", &OdePlantOptions::noise_seed, "seed of the plant's own randomness (QuickStep's constraint order)")
       .def_readwrite("force_filter_cutoff", &OdePlantOptions::force_filter_cutoff, "low-pass cutoff (Hz), 0 = off")
       .def("__repr__", [](const OdePlantOptions& o) {

@@ -210,6 +210,7 @@ def build_options(s: Scenario, model: _core.RobotModel) -> _core.SimulationOptio
     ode.joint_damping = s.plant.joint_damping
     if s.plant.joint_erp is not None:
         ode.joint_erp = s.plant.joint_erp
+    ode.gyroscopic = _core.GyroscopicTerm.ODE_IMPLICIT if s.plant.gyroscopic == "ode_implicit" else _core.GyroscopicTerm.MIDPOINT
     ode.noise_seed = s.sensor.seed
     ode.force_filter_cutoff = s.sensor.filter_cutoff
     max_steps = 0

@@ -18,7 +18,7 @@ from .errors import ScenarioError
 from .read_control_points import control_points_from_file, control_points_from_toml
 from .read_faults import read_faults, read_force_monitor
 from .spec import (
-    APPROACHES, CONTROLLER_TYPES, CROSS_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec, MoveSpec,
+    APPROACHES, CONTROLLER_TYPES, CROSS_TERMS, GYROSCOPIC_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec, MoveSpec,
     ObstacleSpec,
     PathSpec, PlantSpec, RegionSpec, RobotSpec, Scenario, SensorSpec, SimulationSpec, SurfaceSpec, TaskSpec,
     check_consistency,
@@ -337,7 +337,7 @@ def _read_controller(data: Any, source: Optional[str]) -> ControllerSpec:
 
 def _read_plant(data: Any, source: Optional[str]) -> PlantSpec:
     t = Table("plant", data, source, ("type", "period", "substeps", "quick_step", "quick_step_iterations",
-                                       "joint_damping", "joint_erp"))
+                                       "joint_damping", "joint_erp", "gyroscopic"))
     d = PlantSpec()
     erp = t.get("joint_erp", positive)
     check_interval("plant.joint_erp", erp, source, lambda v: v <= 1.0, "in (0, 1]")
@@ -350,7 +350,8 @@ def _read_plant(data: Any, source: Optional[str]) -> PlantSpec:
     iterations = _bounded_integer(t, "quick_step_iterations", d.quick_step_iterations, MAX_SUBSTEPS, source)
     return PlantSpec(type=kind, period=period, substeps=substeps, quick_step=t.get("quick_step", boolean, d.quick_step),
                      quick_step_iterations=iterations,
-                     joint_damping=t.get("joint_damping", non_negative, d.joint_damping), joint_erp=erp)
+                     joint_damping=t.get("joint_damping", non_negative, d.joint_damping), joint_erp=erp,
+                     gyroscopic=t.get("gyroscopic", choice, d.gyroscopic, GYROSCOPIC_TERMS))
 
 
 #: plant.period bounds (s) and the largest plant.substeps and quick_step_iterations: each sub-step

@@ -18,7 +18,7 @@ from .errors import ScenarioError
 __all__ = [
     "Scenario", "RobotSpec", "BodySphereSpec", "SurfaceSpec", "ObstacleSpec", "RegionSpec", "PathSpec", "MoveSpec", "TaskSpec", "ControllerSpec",
     "PlantSpec", "SensorSpec", "SimulationSpec", "SensorFaultSpec", "PlantMismatchSpec", "PushSpec", "FaultSpec",
-    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS",
+    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS", "GYROSCOPIC_TERMS",
     "check_consistency",
 ]
 
@@ -177,6 +177,7 @@ class PlantSpec:
     quick_step_iterations: int = 20
     joint_damping: float = 0.0               #: N m s/rad
     joint_erp: Optional[float] = None        #: ODE ERP of the joint constraints, (0, 1]; None = the C++ default
+    gyroscopic: str = "midpoint"             #: midpoint | ode_implicit: how the bodies' gyroscopic torque is integrated
 
 
 @dataclass(frozen=True)
@@ -322,6 +323,7 @@ CONTROLLER_TYPES = ("dynamic", "kinematic")
 PLANT_TYPES = ("ode", "double_integrator", "kinematic")
 NAV_FORMS = ("rk", "paper")
 CROSS_TERMS = ("standard", "paper")
+GYROSCOPIC_TERMS = ("midpoint", "ode_implicit")
 
 
 def _check_choice(path: str, value: str, source: Optional[str], allowed: Sequence[str]) -> None:

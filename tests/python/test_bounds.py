@@ -28,6 +28,7 @@ def _error(paper_dict, table, key, value):
     ("plant", "quick_step_iterations", 5000, "got 5000, expected an integer in [1, 1000]"),
     ("plant", "period", 1.0, "got 1.0, expected a number in [0.0001, 0.1]"),
     ("plant", "period", 1e-5, "got 1e-05, expected a number in [0.0001, 0.1]"),
+    ("plant", "gyroscopic", "explicit", "got 'explicit', expected one of \"midpoint\", \"ode_implicit\""),
     ("controller", "k1", 5000.0, "got 5000.0, expected a number in (0, 1000]"),
     ("controller", "pi2", 2000.0, "got 2000.0, expected a number in (0, 1000]"),
     ("controller", "kappa", 50.0, "got 50.0, expected a number in (0, 20]"),

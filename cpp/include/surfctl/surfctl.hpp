@@ -51,6 +51,7 @@
 // plant
 #include "surfctl/plant/collision_broad_phase.hpp"
 #include "surfctl/plant/double_integrator_plant.hpp"
+#include "surfctl/plant/gyroscopic_torque.hpp"
 #include "surfctl/plant/kinematic_plant.hpp"
 #include "surfctl/plant/ode_plant.hpp"
 #include "surfctl/plant/plant.hpp"

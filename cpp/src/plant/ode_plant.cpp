@@ -1,5 +1,6 @@
 #include "surfctl/plant/ode_plant.hpp"
 #include "surfctl/model/format.hpp"
+#include "surfctl/plant/gyroscopic_torque.hpp"
 
 #include <ode/ode.h>
 
@@ -25,6 +26,15 @@ void OdePlant::Impl::stepWorld() {
     quick_seed = dRandGetSeed();
   } else {
     dWorldStep(world, h);
+  }
+}
+
+void OdePlant::Impl::addGyroscopicTorques() {
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const Eigen::Matrix3d R = fromOde(dBodyGetRotation(bodies[b]));
+    const Eigen::Matrix3d inertia_world = R * body_inertia[b] * R.transpose();
+    const Eigen::Vector3d t = midpointGyroscopicTorque(inertia_world, vec(dBodyGetAngularVel(bodies[b])), h);
+    dBodyAddTorque(bodies[b], t.x(), t.y(), t.z());
   }
 }
 
@@ -164,6 +174,7 @@ void OdePlant::Impl::step(const Eigen::Ref<const Eigen::VectorXd>& tau) {
         dJointAddHingeTorque(joints[static_cast<std::size_t>(i)], tau_sub[i]);
       }
     }
+    if (opt.gyroscopic == GyroscopicTerm::Midpoint) addGyroscopicTorques();
     collide(s);
     // Where the contact acts, before the step moves the bodies: the tool point (for
     // the wrench's torque) and the tip body's COM (where ODE reports the torque).

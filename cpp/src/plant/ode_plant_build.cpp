@@ -237,6 +237,8 @@ void OdePlant::Impl::createBodies() {
     }
     bodies[b] = dBodyCreate(world);
     dBodySetMass(bodies[b], &mass);
+    // With the midpoint rule the plant adds the gyroscopic torque itself (step()).
+    dBodySetGyroscopicMode(bodies[b], opt.gyroscopic == GyroscopicTerm::OdeImplicit ? 1 : 0);
   }
 }
 

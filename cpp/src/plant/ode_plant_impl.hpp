@@ -165,6 +165,7 @@ struct OdePlant::Impl {
   void warmUp();
   // ------------------------------------------------------------------ state
   void stepWorld();  // one dWorldStep (or QuickStep with this plant's own seed) of h
+  void addGyroscopicTorques();  // the midpoint-rule −ω × Iω of every body for the next sub-step
   void placeBodies(const Eigen::Ref<const Eigen::VectorXd>& qv, const Eigen::Ref<const Eigen::VectorXd>& qdv);
   void readJoints(const Eigen::Ref<const Eigen::VectorXd>& reference);
   void setState(const Eigen::Ref<const Eigen::VectorXd>& qv, const Eigen::Ref<const Eigen::VectorXd>& qdv);

@@ -162,6 +162,7 @@ void checkChoices(const ScenarioSpec& s) {
   one_of("controller.nav_form", s.controller.nav_form, {"rk", "paper"});
   one_of("controller.cross_term", s.controller.cross_term, {"standard", "paper"});
   one_of("plant.type", s.plant.type, {"ode", "double_integrator", "kinematic"});
+  one_of("plant.gyroscopic", s.plant.gyroscopic, {"midpoint", "ode_implicit"});
   if ((s.controller.type == "kinematic") != (s.plant.type == "kinematic")) {
     fail(s, "controller.type", "got \"" + s.controller.type + "\" with plant.type = \"" + s.plant.type +
                                    "\"; expected controller \"kinematic\" with plant \"kinematic\", controller "
@@ -382,6 +383,7 @@ SimulationOptions buildSimulationOptions(const ScenarioSpec& s, const RobotModel
   ode.quick_step_iterations = s.plant.quick_step_iterations;
   ode.joint_damping = s.plant.joint_damping;
   if (s.plant.joint_erp) ode.joint_erp = *s.plant.joint_erp;
+  ode.gyroscopic = s.plant.gyroscopic == "ode_implicit" ? GyroscopicTerm::OdeImplicit : GyroscopicTerm::Midpoint;
   ode.noise_seed = s.sensor.seed;
   ode.force_filter_cutoff = s.sensor.filter_cutoff;
   o.plant = s.plant.type == "kinematic"           ? PlantKind::Kinematic

@@ -412,7 +412,8 @@ ControllerSpec parseController(const Context& c, const toml::node* node) {
 
 PlantSpec parsePlant(const Context& c, const toml::node* node) {
   const Table t(c, "plant", node,
-                {"type", "period", "substeps", "quick_step", "quick_step_iterations", "joint_damping", "joint_erp"});
+                {"type", "period", "substeps", "quick_step", "quick_step_iterations", "joint_damping", "joint_erp",
+                 "gyroscopic"});
   const PlantSpec d;
   PlantSpec s;
   s.joint_erp = t.numOpt("joint_erp", Range::Positive);
@@ -428,6 +429,7 @@ PlantSpec parsePlant(const Context& c, const toml::node* node) {
   s.substeps = t.integer("substeps", d.substeps, 1);
   if (s.substeps > 1000) c.fail("plant.substeps", "got " + std::to_string(s.substeps) + ", expected an integer in [1, 1000]");
   s.quick_step = t.boolean("quick_step", d.quick_step);
+  s.gyroscopic = t.choice("gyroscopic", d.gyroscopic, {"midpoint", "ode_implicit"});
   s.quick_step_iterations = t.integer("quick_step_iterations", d.quick_step_iterations, 1);
   if (s.quick_step_iterations > 1000) {
     c.fail("plant.quick_step_iterations",

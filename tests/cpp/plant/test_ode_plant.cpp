@@ -296,15 +296,17 @@ TEST(OdePlant, FreeSwingConservesEnergy) {
   // swings hard (KE up to ~130 J, link rates of several rad/s). Measure:
   // max_t |E(t) − E(0)| / max_t KE(t), the drift relative to the energy the swing
   // exchanges (the zero of the potential is arbitrary, so E itself has no scale), with E
-  // from the ODE bodies themselves. ODE's integrator is first order, with an explicit
-  // gyroscopic term, so the drift is O(h): the bound is tied to the step size — 2 % at
-  // h = 0.5 ms (measured ≈ 1.3 %, docs/plant.md) and first-order convergence: halving h
-  // must at least reduce it to 65 %.
+  // from the ODE bodies themselves. ODE's integrator is first order; the plant's midpoint
+  // gyroscopic term (docs/plant.md §1) removes the larger part of its energy error, which
+  // ODE's own implicit term causes. Bounds near the measured values (docs/plant.md §5):
+  // midpoint 1.44 % at h = 2.5 ms (one step per period), 0.10 % at 0.5 ms, and halving h
+  // from 0.5 ms must at least reduce it to 65 %; ODE's implicit term 7.6 % at 2.5 ms and
+  // 1.25 % at 0.5 ms.
   RobotModel model = placedPa10();
-  double ratio_half_ms = 0.0, ratio_quarter_ms = 0.0;
-  for (int substeps : {5, 10}) {
+  auto drift = [&](int substeps, GyroscopicTerm term) {
     OdePlantOptions opt;
     opt.substeps = substeps;
+    opt.gyroscopic = term;
     OdePlant plant(model, farSurface(), opt);
     Eigen::VectorXd q0(7);
     q0 << 0.2, 1.0, 0.3, -0.9, 0.5, 1.2, 0.0;
@@ -318,14 +320,23 @@ TEST(OdePlant, FreeSwingConservesEnergy) {
       max_ke = std::max(max_ke, ke);
       max_dE = std::max(max_dE, std::abs(ke + plant.potentialEnergy() - E0));
     }
-    ASSERT_GT(max_ke, 1.0);  // it really swung
+    EXPECT_GT(max_ke, 1.0);  // it really swung
     const double ratio = max_dE / max_ke;
-    std::printf("[measured] free swing 2 s, h = %.3g ms: max|dE| = %.4g J, max KE = %.4g J, ratio %.3g\n",
-                plant.substepSize() * 1e3, max_dE, max_ke, ratio);
-    (substeps == 5 ? ratio_half_ms : ratio_quarter_ms) = ratio;
-  }
-  EXPECT_LT(ratio_half_ms, 0.02);
-  EXPECT_LT(ratio_quarter_ms, 0.65 * ratio_half_ms);
+    std::printf("[measured] free swing 2 s, h = %.3g ms, %s: max|dE| = %.4g J, max KE = %.4g J, ratio %.3g\n",
+                plant.substepSize() * 1e3, term == GyroscopicTerm::Midpoint ? "midpoint" : "ODE implicit", max_dE,
+                max_ke, ratio);
+    return ratio;
+  };
+  const double one_step = drift(1, GyroscopicTerm::Midpoint);
+  const double half_ms = drift(5, GyroscopicTerm::Midpoint);
+  const double quarter_ms = drift(10, GyroscopicTerm::Midpoint);
+  EXPECT_LT(one_step, 0.02);
+  EXPECT_LT(half_ms, 0.002);
+  EXPECT_LT(quarter_ms, 0.65 * half_ms);
+  const double ode_one_step = drift(1, GyroscopicTerm::OdeImplicit);
+  const double ode_half_ms = drift(5, GyroscopicTerm::OdeImplicit);
+  EXPECT_LT(ode_half_ms, 0.02);
+  EXPECT_GT(ode_one_step, 3.0 * one_step);  // what the midpoint term is for
 }
 
 }  // namespace

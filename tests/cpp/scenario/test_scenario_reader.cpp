@@ -392,6 +392,8 @@ TEST(ScenarioReader, BoundsOnEveryNumber) {
             "variant.toml: plant.period: got 1.0, expected a number in [0.0001, 0.1]");
   EXPECT_EQ(parseError(paperWith("period = 0.0025", "period = 1e-5")),
             "variant.toml: plant.period: got 1e-05, expected a number in [0.0001, 0.1]");
+  EXPECT_EQ(parseError(paperWith("period = 0.0025", "period = 0.0025\ngyroscopic = \"explicit\"")),
+            "variant.toml: plant.gyroscopic: got 'explicit', expected one of \"midpoint\", \"ode_implicit\"");
   EXPECT_EQ(parseError(paperWith("[controller]", "[controller]\nk1 = 5000.0")),
             "variant.toml: controller.k1: got 5000.0, expected a number in (0, 1000]");
   EXPECT_EQ(parseError(paperWith("[controller]", "[controller]\npi2 = 2000.0")),

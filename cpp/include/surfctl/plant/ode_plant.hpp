@@ -21,7 +21,9 @@
 // Stepping. step(τ) holds τ for one control period (zero-order hold) while ODE takes
 // `substeps` steps of h = period/substeps (default 2.5 ms / 5 = 0.5 ms) with
 // dWorldStep (or dWorldQuickStep, optional). No joint friction, no motor inertia, no
-// joint stops; an optional viscous joint damping (off by default).
+// joint stops; an optional viscous joint damping (off by default). Each body's gyroscopic
+// torque is integrated by the midpoint rule (gyroscopic_torque.hpp) unless
+// `gyroscopic = OdeImplicit` asks for ODE's own step.
 //
 // Contact. The tool tip is an ODE sphere (radius tip_radius) centred at the tool point
 // (tool link frame · RobotModel::toolOffset()), fixed to the last moving body. The
@@ -73,6 +75,11 @@
 
 namespace surfctl {
 
+/// How a body's gyroscopic torque −ω × Iω enters an ODE sub-step (gyroscopic_torque.hpp,
+/// docs/plant.md §1): the energy-keeping midpoint rule (default), or ODE's own linearised
+/// backward-Euler step (dBodySetGyroscopicMode), which loses energy ∝ h.
+enum class GyroscopicTerm { Midpoint, OdeImplicit };
+
 struct OdePlantOptions {
   double stiffness = 100.0;   ///< K_e (N/m), finite > 0: the paper's 100 N/m
   double damping = 0.0;       ///< c_e (N·s/m), finite ≥ 0
@@ -86,6 +93,7 @@ struct OdePlantOptions {
   /// ODE's ERP for the joints' own constraint drift (not the contacts), in (0, 1]. 0.8
   /// (ODE's default is 0.2) keeps the hinge drift of fast motion 4x smaller.
   double joint_erp = 0.8;
+  GyroscopicTerm gyroscopic = GyroscopicTerm::Midpoint;
   /// Seed of the plant's own pseudo-random stream: ODE's constraint reordering in
   /// QuickStep. (Force-sensor noise is not the plant's: SensorFaults::force_noise_std.)
   std::uint32_t noise_seed = 0;

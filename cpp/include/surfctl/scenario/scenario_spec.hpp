@@ -156,6 +156,7 @@ struct PlantSpec {
   int quick_step_iterations = 20;
   double joint_damping = 0.0;        ///< N m s/rad
   std::optional<double> joint_erp;   ///< (0, 1]; absent = the C++ default
+  std::string gyroscopic = "midpoint";  ///< midpoint | ode_implicit (OdePlantOptions::gyroscopic)
 };
 
 struct SensorSpec {
