@@ -37,6 +37,10 @@ void bind_control(py::module_& m) {
   py::enum_<CrossTerm>(m, "CrossTerm", "STANDARD: -k_V grad V (default); PAPER: the paper's regularized term")
       .value("STANDARD", CrossTerm::Standard)
       .value("PAPER", CrossTerm::Paper);
+  py::enum_<FieldRate>(m, "FieldRate",
+                       "pi1's difference of f along the motion: FORWARD (one shifted evaluation, default) or CENTRAL (two)")
+      .value("FORWARD", FieldRate::Forward)
+      .value("CENTRAL", FieldRate::Central);
   py::enum_<DepthLimit>(m, "DepthLimit", "the bound the force loop's depth may not pass (docs/force.md)")
       .value("BELT_ZONE", DepthLimit::BeltZone)
       .value("BODY_CLEARANCE", DepthLimit::BodyClearance)
@@ -97,6 +101,7 @@ void bind_control(py::module_& m) {
       .def_readwrite("cross_gain", &DynamicControllerParams::cross_gain)
       .def_readwrite("cross_term", &DynamicControllerParams::cross_term)
       .def_readwrite("cross_epsilon", &DynamicControllerParams::cross_epsilon, "(rad/s)^2")
+      .def_readwrite("field_rate", &DynamicControllerParams::field_rate)
       .def_readwrite("fd_step", &DynamicControllerParams::fd_step, "s")
       .def_readwrite("compensate_contact", &DynamicControllerParams::compensate_contact)
       .def_readwrite("midpoint_torque", &DynamicControllerParams::midpoint_torque,
@@ -115,7 +120,7 @@ void bind_control(py::module_& m) {
       .def("copy", [](const DynamicControllerParams& p) { return DynamicControllerParams(p); })
       .def("__repr__", [](const py::object& self) {
         return fieldRepr(self, "DynamicControllerParams",
-                         {"pi2", "cross_gain", "cross_term", "cross_epsilon", "fd_step", "compensate_contact",
+                         {"pi2", "cross_gain", "cross_term", "cross_epsilon", "field_rate", "fd_step", "compensate_contact",
                           "midpoint_torque", "rate_guard", "rate_guard_margin", "rate_guard_change_margin", "period", "contact_speed_guard", "contact_stiffness",
                           "contact_damping", "contact_braking", "force_adaptation",
                           "kinematic"});

@@ -183,6 +183,7 @@ def build_params(s: Scenario) -> _core.DynamicControllerParams:
     kin.navigation = nav
     p.kinematic = kin
     p.cross_term = _core.CrossTerm.PAPER if c.cross_term == "paper" else _core.CrossTerm.STANDARD
+    p.field_rate = _core.FieldRate.CENTRAL if c.field_rate == "central" else _core.FieldRate.FORWARD
     _set_given(p, c, DYNAMIC_PARAMETERS)
     p.period = s.plant.period
     if c.force_adaptation:

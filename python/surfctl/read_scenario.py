@@ -18,7 +18,7 @@ from .errors import ScenarioError
 from .read_control_points import control_points_from_file, control_points_from_toml
 from .read_faults import read_faults, read_force_monitor
 from .spec import (
-    APPROACHES, CONTROLLER_TYPES, CROSS_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec, MoveSpec,
+    APPROACHES, CONTROLLER_TYPES, CROSS_TERMS, FIELD_RATES, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec, MoveSpec,
     ObstacleSpec,
     PathSpec, PlantSpec, RegionSpec, RobotSpec, Scenario, SensorSpec, SimulationSpec, SurfaceSpec, TaskSpec,
     check_consistency,
@@ -299,13 +299,14 @@ _CONTROLLER_GAIN_MAX = {"k1": 1000.0, "pi2": 1000.0, "kappa": 20.0}
 
 
 def _read_controller(data: Any, source: Optional[str]) -> ControllerSpec:
-    keys = (("type", "nav_form", "cross_term", "belt_entry_fraction", "workspace_margin", "force_adaptation")
+    keys = (("type", "nav_form", "cross_term", "field_rate", "belt_entry_fraction", "workspace_margin", "force_adaptation")
             + _CONTROLLER_FLOATS_POSITIVE + _CONTROLLER_FLOATS_NONNEG + _CONTROLLER_BOOLS)
     t = Table("controller", data, source, keys)
     kw: Dict[str, Any] = {}
     kw["type"] = t.get("type", choice, "dynamic", CONTROLLER_TYPES)
     kw["nav_form"] = t.get("nav_form", choice, "rk", NAV_FORMS)
     kw["cross_term"] = t.get("cross_term", choice, "standard", CROSS_TERMS)
+    kw["field_rate"] = t.get("field_rate", choice, "forward", FIELD_RATES)
     for k in _CONTROLLER_FLOATS_POSITIVE:
         kw[k] = t.get(k, positive)
     for k in _CONTROLLER_FLOATS_NONNEG:

@@ -18,7 +18,7 @@ from .errors import ScenarioError
 __all__ = [
     "Scenario", "RobotSpec", "BodySphereSpec", "SurfaceSpec", "ObstacleSpec", "RegionSpec", "PathSpec", "MoveSpec", "TaskSpec", "ControllerSpec",
     "PlantSpec", "SensorSpec", "SimulationSpec", "SensorFaultSpec", "PlantMismatchSpec", "PushSpec", "FaultSpec",
-    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS",
+    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS", "FIELD_RATES",
     "check_consistency",
 ]
 
@@ -145,6 +145,7 @@ class ControllerSpec:
     type: str = "dynamic"                    #: dynamic | kinematic
     nav_form: str = "rk"                     #: rk (Rimon-Koditschek) | paper
     cross_term: str = "standard"             #: standard | paper
+    field_rate: str = "forward"              #: forward | central (pi1's difference along the motion)
     k1: Optional[float] = None
     eps_D: Optional[float] = None
     belt_entry_fraction: Optional[float] = None
@@ -322,6 +323,7 @@ CONTROLLER_TYPES = ("dynamic", "kinematic")
 PLANT_TYPES = ("ode", "double_integrator", "kinematic")
 NAV_FORMS = ("rk", "paper")
 CROSS_TERMS = ("standard", "paper")
+FIELD_RATES = ("forward", "central")
 
 
 def _check_choice(path: str, value: str, source: Optional[str], allowed: Sequence[str]) -> None:

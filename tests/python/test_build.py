@@ -7,7 +7,7 @@ from surfctl import _core, build
 from surfctl.spec import ControllerSpec
 
 PAPER = surfctl.load_scenario("paper")
-_CHOICES = {"type", "nav_form", "cross_term"}  # mapped to enums, not copied
+_CHOICES = {"type", "nav_form", "cross_term", "field_rate"}  # mapped to enums, not copied
 _STRUCTS = {"force_adaptation"}  # switches a parameter struct of its own on (build_params)
 
 
@@ -26,6 +26,8 @@ def test_set_controller_fields_arrive():
     spec = dataclasses.replace(PAPER.controller, k1=7.0, kappa=3.0, pi2=11.0)
     p = build.build_params(dataclasses.replace(PAPER, controller=spec))
     assert (p.kinematic.k1, p.kinematic.navigation.kappa, p.pi2) == (7.0, 3.0, 11.0)
+    central = build.build_params(dataclasses.replace(PAPER, controller=dataclasses.replace(spec, field_rate="central")))
+    assert (p.field_rate, central.field_rate) == (_core.FieldRate.FORWARD, _core.FieldRate.CENTRAL)
     default = build.build_params(PAPER)
     assert default.kinematic.k1 == _core.KinematicControllerParams().k1  # unset: the C++ default
     assert default.period == PAPER.plant.period

@@ -187,18 +187,24 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
   }
 
   // π1: f along the motion (evaluated first, so that the navigation function's last
-  // evaluation, which callers log, is the nominal one), (z ± ε ż, t ± ε) ⇒ q ± ε q̇ + ½ε² q̈_d, reference Taylor-shifted.
+  // evaluation, which callers log, is the nominal one), (z + ε ż, t + ε) ⇒ q + ε q̇ + ½ε² q̈_d
+  // with the reference Taylor-shifted to t + ε; the central difference, and the forward one
+  // whose shifted point is invalid, also at (z − ε ż, t − ε). Only f matters at the shifted
+  // points: their clearance queries skip the body-sphere groups that are certainly out of
+  // the obstacles' reach (same f).
   const double eps = params_.fd_step;
+  const bool central = params_.field_rate == FieldRate::Central;
   qp_ = q + eps * qd + (0.5 * eps * eps) * qdd_d;
-  qm_ = q - eps * qd + (0.5 * eps * eps) * qdd_d;
   qdp_ = q_d + eps * qd_d + (0.5 * eps * eps) * qdd_d;  // q_d(t + ε)
-  qdm_ = q_d - eps * qd_d + (0.5 * eps * eps) * qdd_d;  // q_d(t − ε)
   qdp_d_ = qd_d + eps * qdd_d;
-  qdm_d_ = qd_d - eps * qdd_d;
-  // Only f matters at the two shifted points: their clearance queries skip the
-  // body-sphere groups that are certainly out of the obstacles' reach (same f).
   const bool ok_p = kin_.field(mode, qp_, qdp_, qdp_d_, fp_, true);
-  const bool ok_m = kin_.field(mode, qm_, qdm_, qdm_d_, fm_, true);
+  bool ok_m = false;
+  if (central || !ok_p) {
+    qm_ = q - eps * qd + (0.5 * eps * eps) * qdd_d;
+    qdm_ = q_d - eps * qd_d + (0.5 * eps * eps) * qdd_d;  // q_d(t − ε)
+    qdm_d_ = qd_d - eps * qdd_d;
+    ok_m = kin_.field(mode, qm_, qdm_, qdm_d_, fm_, true);
+  }
   // Nominal field, saturation and navigation values at (z, t).
   const KinematicOutput& k = kin_.compute(mode, q, q_d, qd_d);
   d.status = k.status;
@@ -220,22 +226,18 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
   d.xi = (qd - qd_d) - k.f_new;
   d.xi_norm = d.xi.norm();
 
-  double span = 2.0 * eps;
-  if (!ok_p) {
-    fp_ = f0_;
-    span = eps;
-  }
-  if (!ok_m) {
-    fm_ = f0_;
-    span = ok_p ? eps : 0.0;
-  }
+  // The difference's ends: the shifted points that were evaluated and are valid, the
+  // nominal point in place of the others (forward: the minus end is the nominal point).
+  if (!ok_p) fp_ = f0_;
+  if (!ok_m) fm_ = f0_;
+  const double span = (ok_p ? eps : 0.0) + (ok_m ? eps : 0.0);
   const Eigen::VectorXd& u_max = kin_.velocityLimit();
   auto satSide = [](double f, double lo, double hi) { return f < lo ? -1 : (f > hi ? 1 : 0); };
   for (int i = 0; i < n; ++i) {
     const double raw = span > 0.0 ? (fp_[i] - fm_[i]) / span : 0.0;
     const double bound = -qdd_d[i];  // d/dt of ±u_max − q̇_d,i
-    const int sp = satSide(fp_[i], -u_max[i] - qdp_d_[i], u_max[i] - qdp_d_[i]);
-    const int sm = satSide(fm_[i], -u_max[i] - qdm_d_[i], u_max[i] - qdm_d_[i]);
+    const int sp = ok_p ? satSide(fp_[i], -u_max[i] - qdp_d_[i], u_max[i] - qdp_d_[i]) : k.saturated[i];
+    const int sm = ok_m ? satSide(fm_[i], -u_max[i] - qdm_d_[i], u_max[i] - qdm_d_[i]) : k.saturated[i];
     bool at_kink = false;
     d.pi1[i] = generalizedFieldRate(raw, bound, k.saturated[i], sp, sm, d.xi[i], at_kink);
     if (at_kink) ++d.kinks;

@@ -161,6 +161,7 @@ void checkChoices(const ScenarioSpec& s) {
   one_of("controller.type", s.controller.type, {"dynamic", "kinematic"});
   one_of("controller.nav_form", s.controller.nav_form, {"rk", "paper"});
   one_of("controller.cross_term", s.controller.cross_term, {"standard", "paper"});
+  one_of("controller.field_rate", s.controller.field_rate, {"forward", "central"});
   one_of("plant.type", s.plant.type, {"ode", "double_integrator", "kinematic"});
   if ((s.controller.type == "kinematic") != (s.plant.type == "kinematic")) {
     fail(s, "controller.type", "got \"" + s.controller.type + "\" with plant.type = \"" + s.plant.type +
@@ -347,6 +348,7 @@ DynamicControllerParams buildControllerParams(const ScenarioSpec& s) {
   set(kin.destination_regularization, c.eps_D);  // the scenario key keeps the paper-era name
   set(kin.belt_entry_fraction, c.belt_entry_fraction);
   p.cross_term = c.cross_term == "paper" ? CrossTerm::Paper : CrossTerm::Standard;
+  p.field_rate = c.field_rate == "central" ? FieldRate::Central : FieldRate::Forward;
   set(p.pi2, c.pi2);
   set(p.cross_gain, c.cross_gain);
   set(p.cross_epsilon, c.cross_epsilon);

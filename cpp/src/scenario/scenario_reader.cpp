@@ -347,7 +347,7 @@ TaskSpec parseTask(const Context& c, const toml::node* node) {
 
 ControllerSpec parseController(const Context& c, const toml::node* node) {
   const Table t(c, "controller", node,
-                {"type", "nav_form", "cross_term", "belt_entry_fraction", "workspace_margin", "k1", "eps_D", "kappa",
+                {"type", "nav_form", "cross_term", "field_rate", "belt_entry_fraction", "workspace_margin", "k1", "eps_D", "kappa",
                  "obstacle_influence", "joint_limit_influence", "manipulability_range", "pi2", "cross_epsilon",
                  "fd_step", "w_h", "manipulability_floor", "cross_gain", "rate_guard_margin", "rate_guard_change_margin", "log_reshape",
                  "singularity_avoidance", "compensate_contact", "rate_guard", "force_adaptation"});
@@ -355,6 +355,7 @@ ControllerSpec parseController(const Context& c, const toml::node* node) {
   s.type = t.choice("type", "dynamic", {"dynamic", "kinematic"});
   s.nav_form = t.choice("nav_form", "rk", {"rk", "paper"});
   s.cross_term = t.choice("cross_term", "standard", {"standard", "paper"});
+  s.field_rate = t.choice("field_rate", "forward", {"forward", "central"});
   s.k1 = t.numOpt("k1", Range::Positive);
   s.eps_D = t.numOpt("eps_D", Range::Positive);
   s.kappa = t.numOpt("kappa", Range::Positive);

@@ -82,6 +82,10 @@ TEST(DynamicController, BacksteppingLawMatchesAHandComputation) {
   ASSERT_TRUE(field.field(NavigationMode::A, q - e * qd + 0.5 * e * e * qdd_d, q_d - e * qd_d + 0.5 * e * e * qdd_d,
                           qd_d - e * qdd_d, fm));
   const Eigen::VectorXd pi1 = (fp - fm) / (2.0 * e);
+  // The default, forward difference from the nominal point: (f(q + ε q̇ + ½ε² q̈_d, t + ε) − f) / ε.
+  const Eigen::VectorXd pi1_forward = (fp - k.f) / e;
+  ASSERT_GT((pi1_forward - pi1).norm(), 1e-9 * (1.0 + pi1.norm())) << "the two differences must be told apart";
+  EXPECT_LT((d.pi1 - pi1_forward).norm(), 1e-9 * (1.0 + pi1.norm()));
   // U = π1 − π2 ξ − k_V ∇V; y = U + q̈_d; τ = M y + C q̇ + G at the period's predicted
   // midpoint (q + ½T q̇ + ⅛T² y, q̇ + ½T y), + J_v(q)ᵀ F, from KDL's three separate solvers
   // (the controller uses one Newton–Euler pass).
@@ -101,12 +105,16 @@ TEST(DynamicController, BacksteppingLawMatchesAHandComputation) {
   const double T = params.period;
   const Eigen::VectorXd tau_hand = handTorque(q + 0.5 * T * qd + 0.125 * T * T * y, qd + 0.5 * T * y);
 
+  // The rest of the law is checked on the central difference (the forward one differs only in π1).
+  params.field_rate = FieldRate::Central;
+  DynamicController central(model, scene, std::nullopt, params);
+  const DynamicDiagnostics& dc = central.step(NavigationMode::A, q, qd, q_d, qd_d, qdd_d, force, tau);
   EXPECT_LT((d.xi - xi).norm(), 1e-14);
-  EXPECT_LT((d.pi1 - pi1).norm(), 1e-9 * (1.0 + pi1.norm()));
-  EXPECT_LT((d.U - U).norm(), 1e-9 * (1.0 + U.norm()));
-  EXPECT_LT((d.y - y).norm(), 1e-9 * (1.0 + y.norm()));
+  EXPECT_LT((dc.pi1 - pi1).norm(), 1e-9 * (1.0 + pi1.norm()));
+  EXPECT_LT((dc.U - U).norm(), 1e-9 * (1.0 + U.norm()));
+  EXPECT_LT((dc.y - y).norm(), 1e-9 * (1.0 + y.norm()));
   EXPECT_LT((tau - tau_hand).norm(), 1e-9 * (1.0 + tau_hand.norm()));
-  EXPECT_EQ(d.guarded, 0);
+  EXPECT_EQ(dc.guarded, 0);
   // midpoint_torque = false: the paper's τ sampled at the period's start; the two differ.
   params.midpoint_torque = false;
   DynamicController start_point(model, scene, std::nullopt, params);

@@ -100,6 +100,7 @@ TEST(ScenarioReader, PaperSpecValues) {
   EXPECT_EQ(s.controller.type, "dynamic");
   EXPECT_EQ(s.controller.nav_form, "rk");
   EXPECT_EQ(s.controller.cross_term, "standard");
+  EXPECT_EQ(s.controller.field_rate, "forward");
   EXPECT_FALSE(s.controller.k1 || s.controller.pi2 || s.controller.rate_guard);
   EXPECT_EQ(s.plant.type, "ode");
   EXPECT_EQ(s.plant.period, 0.0025);
@@ -142,6 +143,8 @@ TEST(ScenarioReader, WrongTypeIsNamedWithTheValue) {
             "variant.toml: obstacles[0].center[1]: got 'x' (a string), expected a number");
   EXPECT_EQ(parseError(paperWith("nav_form = \"rk\"", "nav_form = \"RK\"")),
             "variant.toml: controller.nav_form: got 'RK', expected one of \"rk\", \"paper\"");
+  EXPECT_EQ(parseError(paperWith("nav_form = \"rk\"", "nav_form = \"rk\"\nfield_rate = \"centered\"")),
+            "variant.toml: controller.field_rate: got 'centered', expected one of \"forward\", \"central\"");
   EXPECT_EQ(parseError(paperWith("name = \"paper\"", "name = \"paper\"\nsimulation = 3")),
             "variant.toml: simulation: got 3 (an integer), expected a table");
   const std::string bad_toml = parseError(paperWith("[plant]", "[plant"));
@@ -368,6 +371,10 @@ TEST(ScenarioBuilder, ErrorsNameTheField) {
   s = paper;
   s.controller.nav_form = "RK";
   EXPECT_NE(buildError(s).find("controller.nav_form: got 'RK', expected one of \"rk\", \"paper\""), std::string::npos);
+  s.controller.nav_form = "rk";
+  s.controller.field_rate = "backward";
+  EXPECT_NE(buildError(s).find("controller.field_rate: got 'backward', expected one of \"forward\", \"central\""),
+            std::string::npos);
   s = paper;
   s.task.path.radii_s1s2.reset();
   EXPECT_NE(buildError(s).find("task.path: an ellipse needs radii_s1s2"), std::string::npos);

@@ -3,10 +3,11 @@
 // Proposition 1, then computed torque (docs/design.md §4; docs/navigation.md).
 //
 //   ξ  = (q̇ − q̇_d) − f_new(z, t)
-//   π1 = d/dt f_new along the motion: one central difference of f along (ż, 1) in (z, t)
-//        (two extra evaluations of f); per joint, the raw derivative where f_i is inside
-//        its bounds, the bound's own derivative −q̈_d,i where it is saturated, and at the
-//        kink (the two sides disagree) the candidate with the smaller ζ_i ξ_i (the
+//   π1 = d/dt f_new along the motion: a forward difference of f along (ż, 1) in (z, t)
+//        from the nominal point (one extra evaluation of f; `FieldRate::Central`: a central
+//        difference, two); per joint, the raw derivative where f_i is inside its bounds,
+//        the bound's own derivative −q̈_d,i where it is saturated, and at the kink (the
+//        difference's points disagree) the candidate with the smaller ζ_i ξ_i (the
 //        paper's argmin)
 //   U  = π1 − π2 ξ − cross,   cross = k_V ∇_z V (standard backstepping, default) or the
 //        paper's (∇Vᵀξ / (‖ξ‖² + ε)) ξ (`CrossTerm::Paper`)
@@ -28,6 +29,11 @@
 namespace surfctl {
 
 enum class CrossTerm { Standard, Paper };
+/// How π1 differentiates f along the motion (docs/navigation.md §3, "π1").
+/// Forward: (f(z + ε ż, t + ε) − f(z, t)) / ε, the right derivative the coming period
+/// follows, O(ε) truncation, one evaluation of f besides the nominal one. Central:
+/// (f(z + ε ż, t + ε) − f(z − ε ż, t − ε)) / 2ε, O(ε²), two.
+enum class FieldRate { Forward, Central };
 
 struct DynamicControllerParams {
   KinematicControllerParams kinematic;
@@ -35,7 +41,8 @@ struct DynamicControllerParams {
   double cross_gain = 1.0;     ///< k_V of the standard cross term
   CrossTerm cross_term = CrossTerm::Standard;
   double cross_epsilon = 1e-6; ///< regularization of the paper's cross term, (rad/s)²
-  double fd_step = 1e-4;       ///< ε of the central difference for π1, s
+  FieldRate field_rate = FieldRate::Forward;
+  double fd_step = 1e-6;       ///< ε of π1's difference along the motion, s (docs/navigation.md §3)
   bool compensate_contact = true;  ///< include J_vᵀ F
   /// Evaluate τ's M, C q̇ and G at the period's midpoint (q + ½T q̇ + ⅛T² y, q̇ + ½T y) instead
   /// of at its start. The plant holds τ for the whole period while q and q̇ move (by up to the
@@ -94,13 +101,14 @@ struct DynamicDiagnostics {
 };
 
 /// One joint's π1 from the generalized time derivative of f_new,i = sat(f_i): `raw` is the
-/// central difference of the unsaturated f_i along the motion, `bound_rate` the derivative
-/// of the active bound (−q̈_d,i), and side_now / side_plus / side_minus tell where f_i lies
-/// at t and at the two shifted points (−1 below the lower bound, +1 above the upper, 0
-/// inside). Inside on all three: raw. Saturated on the same side on all three: the bound's
-/// rate. Otherwise the point is at a kink, where the generalized derivative holds both
-/// candidates, and the paper's π1 = argmin ζᵀξ takes the one with the smaller ζ_i ξ_i.
-/// `at_kink` reports the last case.
+/// difference of the unsaturated f_i along the motion, `bound_rate` the derivative of the
+/// active bound (−q̈_d,i), and side_now / side_plus / side_minus tell where f_i lies at t
+/// and at the difference's two ends (−1 below the lower bound, +1 above the upper, 0
+/// inside); for the forward difference the minus end is the nominal point itself
+/// (side_minus = side_now). Inside on all three: raw. Saturated on the same side on all
+/// three: the bound's rate. Otherwise the difference straddles a kink, where the
+/// generalized derivative holds both candidates, and the paper's π1 = argmin ζᵀξ takes the
+/// one with the smaller ζ_i ξ_i. `at_kink` reports the last case.
 double generalizedFieldRate(double raw, double bound_rate, int side_now, int side_plus, int side_minus, double xi,
                             bool& at_kink);
 

@@ -136,6 +136,7 @@ struct ControllerSpec {
   std::string type = "dynamic";        ///< dynamic | kinematic
   std::string nav_form = "rk";         ///< rk (Rimon-Koditschek) | paper
   std::string cross_term = "standard"; ///< standard | paper
+  std::string field_rate = "forward";  ///< forward | central: π1's difference along the motion
   std::optional<double> k1, eps_D, belt_entry_fraction, kappa;
   std::optional<bool> log_reshape;
   std::optional<double> w_h, obstacle_influence, joint_limit_influence, workspace_margin;
