@@ -106,8 +106,6 @@ NavigationFunction::NavigationFunction(std::shared_ptr<const RobotModel> model, 
   eval_.grad.setZero(n);
   J6_.setZero(6, n);
   Jv_.setZero(3, n);
-  dJ_.setZero(3, n);
-  p_minus_o_.setZero(3, n);
   adjJ_.setZero(3, n);
   jl_value_.setZero(n);
   jl_deriv_.setZero(n);

@@ -12,8 +12,14 @@ namespace surfctl {
 using navigation_detail::squash;
 
 void NavigationFunction::singularityFactor() {
-  // w = det(A), A = J_v J_vᵀ. ∂w/∂q_i = tr(adj(A) ∂A/∂q_i) = 2 tr(adj(A) J_v ∂J_vᵀ/∂q_i):
-  // the adjugate instead of w·A⁻¹ keeps it finite at w = 0.
+  // w = det(A), A = J_v J_vᵀ. ∂w/∂q_i = tr(adj(A) ∂A/∂q_i) = 2 tr(adj(A) J_v ∂J_vᵀ/∂q_i) =
+  // 2 Σ_j a_j · ∂J_j/∂q_i with a_j the columns of adj(A) J_v: the adjugate instead of w·A⁻¹
+  // keeps it finite at w = 0. For a revolute chain (Jacobi's identity on the derivative of
+  // J_j = z_j × (p − o_j)) ∂J_j/∂q_i = z_i × J_j for i ≤ j (joint i moves joint j's axis,
+  // origin and the tool point rigidly) and z_j × J_i for i > j (only the tool point moves),
+  // so with the triple product
+  //   ∂w/∂q_i = 2 (z_i · Σ_{j≥i} J_j × a_j + J_i · Σ_{j<i} a_j × z_j),
+  // a suffix and a prefix sum: O(n) instead of the O(n²) columns of every ∂J/∂q_i.
   const int n = model_->dof();
   model_->toolJacobian(data_, J6_);
   Jv_ = J6_.topRows(3);
@@ -24,22 +30,16 @@ void NavigationFunction::singularityFactor() {
   adj.col(1) = A.col(2).cross(A.col(0));
   adj.col(2) = A.col(0).cross(A.col(1));
   adj.transposeInPlace();  // rows of adj(A) are the cross products of A's columns (A symmetric anyway)
-  const Eigen::Vector3d p = model_->toolPoint(data_);
-  for (int j = 0; j < n; ++j) p_minus_o_.col(j) = p - model_->jointOriginWorld(data_, j);
   adjJ_.noalias() = adj * Jv_;
+  Eigen::Vector3d suffix = Eigen::Vector3d::Zero();
+  for (int i = n - 1; i >= 0; --i) {
+    suffix += Jv_.col(i).cross(adjJ_.col(i));
+    tmp_[i] = model_->jointAxisWorld(data_, i).dot(suffix);
+  }
+  Eigen::Vector3d prefix = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d& zi = model_->jointAxisWorld(data_, i);
-    for (int j = 0; j < n; ++j) {
-      const Eigen::Vector3d& zj = model_->jointAxisWorld(data_, j);
-      if (i <= j) {
-        // Joint i moves joint j's axis and origin and the tool point rigidly.
-        dJ_.col(j) = zi.cross(zj).cross(p_minus_o_.col(j)) + zj.cross(zi.cross(p_minus_o_.col(j)));
-      } else {
-        // Joint i is downstream of j: only the tool point moves.
-        dJ_.col(j) = zj.cross(zi.cross(p_minus_o_.col(i)));
-      }
-    }
-    tmp_[i] = 2.0 * adjJ_.cwiseProduct(dJ_).sum();
+    tmp_[i] = 2.0 * (tmp_[i] + Jv_.col(i).dot(prefix));
+    prefix += adjJ_.col(i).cross(model_->jointAxisWorld(data_, i));
   }
   eval_.manipulability = w;
   double ds = 0.0;

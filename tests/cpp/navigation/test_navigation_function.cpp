@@ -85,7 +85,7 @@ void checkGradients(const Case& c, int wanted) {
   std::mt19937 rng(c.mode == NavigationMode::A ? 21 : 22);
   std::normal_distribution<double> n(0.0, 1.0);
   std::uniform_real_distribution<double> level(0.15 * kDelta, 1.85 * kDelta);
-  int checked = 0, attempts = 0;
+  int checked = 0, attempts = 0, singular_checked = 0;
   double worst = 0.0;
   while (checked < wanted && attempts < 40 * wanted) {
     ++attempts;
@@ -135,12 +135,18 @@ void checkGradients(const Case& c, int wanted) {
       EXPECT_GT(bc.smallest(), 0.0);
       EXPECT_LT(bc.smallest(), kDelta);
     }
+    if (e.beta_singularity < 1.0) ++singular_checked;
     ++checked;
   }
   EXPECT_GE(checked, wanted) << "only " << checked << " valid configurations in " << attempts << " attempts";
-  std::printf("[ gradient ] mode %s form %s%s: %d configurations, worst relative error %.2e\n",
+  // β_s's gradient (∂w/∂q) is part of what was checked only where β_s < 1: mode A's draws
+  // reach such configurations (6 of 50 measured), mode B's, near the surface, do not.
+  if (c.mode == NavigationMode::A) {
+    EXPECT_GE(singular_checked, 3) << "too few configurations near a singularity";
+  }
+  std::printf("[ gradient ] mode %s form %s%s: %d configurations (%d with beta_s < 1), worst relative error %.2e\n",
               c.mode == NavigationMode::A ? "A" : "B", c.form == NavigationForm::Paper ? "paper" : "R-K",
-              c.plane_border ? " (plane patch, tip near its border)" : "", checked, worst);
+              c.plane_border ? " (plane patch, tip near its border)" : "", checked, singular_checked, worst);
 }
 
 TEST(NavigationFunction, GradientModeARimonKoditschek) { checkGradients({NavigationMode::A, NavigationForm::RimonKoditschek}, 50); }

@@ -156,8 +156,8 @@ class NavigationFunction {
   int n_factors_ = 0;
   Eigen::VectorXd prefix_, grad_beta_, grad_gamma_, tmp_;
   Eigen::VectorXd grad_h_;                // ∇_q h of the tip (mode B)
-  Eigen::MatrixXd J6_, Jv_, dJ_;          // tool Jacobian, its linear part, one ∂J/∂q_i
-  Eigen::Matrix<double, 3, Eigen::Dynamic> p_minus_o_, adjJ_;
+  Eigen::MatrixXd J6_;                                  // tool Jacobian
+  Eigen::Matrix<double, 3, Eigen::Dynamic> Jv_, adjJ_;  // its linear part J_v; adj(J_v J_vᵀ) J_v
   Eigen::VectorXd jl_value_, jl_deriv_, jl_suffix_;  // per-joint squashed margins
 };
 
