@@ -104,8 +104,9 @@ def test_wrong_types(paper_dict):
     expect_error(paper_dict, lambda d: d["plant"].update(type="mujoco"), "plant.type", "'mujoco'", '"ode"')
     expect_error(paper_dict, lambda d: d["controller"].update(nav_form="RK"), "controller.nav_form", '"rk"', '"paper"')
     expect_error(paper_dict, lambda d: d["controller"].update(cross_term=1), "controller.cross_term", '"standard"')
-    assert expect_error(paper_dict, lambda d: d["controller"].update(field_rate="centered"), "controller.field_rate",
-                        "'centered'").endswith("""controller.field_rate: got 'centered', expected one of "forward", "central"""")
+    message = expect_error(paper_dict, lambda d: d["controller"].update(field_rate="centered"),
+                           "controller.field_rate", "'centered'")
+    assert 'controller.field_rate: got \'centered\', expected one of "forward", "central"' in message  # the C++ text
     expect_error(paper_dict, lambda d: d["surface"].update(type="torus"), "surface.type", "'torus'", '"ellipsoid"')
     expect_error(paper_dict, lambda d: d.update(robot=[1]), "robot", "expected a table")
 
