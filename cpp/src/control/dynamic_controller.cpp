@@ -104,11 +104,9 @@ void DynamicController::safeTorque(const Eigen::Ref<const Eigen::VectorXd>& q,
   diag_.tau = tau;
 }
 
-void DynamicController::toolKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) {
+void DynamicController::toolKinematics() {
   if (tool_kinematics_ready_) return;
-  const RobotModel& m = model();
-  m.forwardKinematics(data_, q);
-  m.toolJacobian(data_, J6_);
+  model().toolJacobian(kin_.navigation().kinematics(), J6_);
   tool_kinematics_ready_ = true;
 }
 
@@ -140,8 +138,8 @@ void DynamicController::boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd
   DynamicDiagnostics& d = diag_;
   const RobotModel& m = model();
   const double T = params_.period, a_b = params_.contact_braking;
-  toolKinematics(q);
-  const BeltState contact = belt->state(m.toolPoint(data_));
+  toolKinematics();
+  const BeltState contact = belt->state(m.toolPoint(kin_.navigation().kinematics()));
   normal_q_.noalias() = J6_.topRows(3).transpose() * contact.projection.gradient;
   const double outward_now = normal_q_.dot(qd);
   const double outward_next = outward_now + T * normal_q_.dot(d.y);
@@ -290,7 +288,7 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
     m.inverseDynamics(data_, q, qd, d.y, tau);
   }
   if (params_.compensate_contact) {
-    toolKinematics(q);
+    toolKinematics();
     tau.noalias() += J6_.topRows(3).transpose() * force;
   }
   if (!tau.allFinite()) {

@@ -144,9 +144,10 @@ class DynamicController {
   /// components it moved.
   int clampToRateBox(const Eigen::Ref<const Eigen::VectorXd>& qd, double fraction, Eigen::VectorXd& y);
   void boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
-  /// FK at q (into data_) and the tool Jacobian J6_, computed at most once per step: the
-  /// contact-speed bound and the contact compensation both need them at the same q.
-  void toolKinematics(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// The tool Jacobian J6_ at q, computed at most once per step (the contact-speed bound and
+  /// the contact compensation both need it), from the forward kinematics of the nominal
+  /// navigation evaluation at q — the navigation function's last one in step().
+  void toolKinematics();
   void safeTorque(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                   Eigen::Ref<Eigen::VectorXd> tau);
 
@@ -158,7 +159,7 @@ class DynamicController {
   Eigen::VectorXd guard_lo_, guard_hi_, normal_q_, normal_k_;  // the rate guard's box; J_vᵀN, M⁻¹J_vᵀN
   Eigen::VectorXd q_mid_, qd_mid_;  // the period's predicted midpoint state, where τ is evaluated
   Eigen::MatrixXd M_, J6_;
-  bool tool_kinematics_ready_ = false;  // data_'s FK and J6_ are those of this step's q
+  bool tool_kinematics_ready_ = false;  // J6_ is this step's q's
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 

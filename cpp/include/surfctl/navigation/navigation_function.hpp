@@ -109,6 +109,9 @@ class NavigationFunction {
                                        const Eigen::Ref<const Eigen::VectorXd>& qd_d, bool field_only = false);
 
   const NavigationEvaluation& last() const { return eval_; }
+  /// The forward kinematics of the last evaluation's q (read-only: a caller needing the tool
+  /// Jacobian or point at that q reads them here instead of computing them again).
+  const RobotData& kinematics() const { return data_; }
   const NavigationParams& params() const { return params_; }
   const ClearanceQuery& clearances() const { return clearance_; }
   const RobotModel& model() const { return *model_; }
