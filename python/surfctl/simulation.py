@@ -25,7 +25,7 @@ from .enums import collision_name, phase_name
 from .errors import ScenarioError
 from .log import CORE_FIELDS, Log, log_arrays
 from .progress import ProgressBar
-from .spec import APPROACHES, MoveSpec, Scenario
+from .spec import APPROACHES, MoveSpec, Scenario, check_choices
 
 __all__ = ["Simulation", "describe_body_model"]
 
@@ -71,6 +71,7 @@ class Simulation:
     def __init__(self, scenario: Scenario):
         t0 = _time.perf_counter()
         s = scenario
+        check_choices(s)
         self.scenario = s
         self.model = build_model(s)
         self.surface = build_surface(s.surface)

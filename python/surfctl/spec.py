@@ -19,7 +19,7 @@ __all__ = [
     "Scenario", "RobotSpec", "BodySphereSpec", "SurfaceSpec", "ObstacleSpec", "RegionSpec", "PathSpec", "MoveSpec", "TaskSpec", "ControllerSpec",
     "PlantSpec", "SensorSpec", "SimulationSpec", "SensorFaultSpec", "PlantMismatchSpec", "PushSpec", "FaultSpec",
     "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS", "FIELD_RATES", "GYROSCOPIC_TERMS",
-    "check_consistency",
+    "check_choices", "check_consistency",
 ]
 
 Vec3 = Tuple[float, float, float]
@@ -331,6 +331,20 @@ FIELD_RATES = ("forward", "central")
 def _check_choice(path: str, value: str, source: Optional[str], allowed: Sequence[str]) -> None:
     if value not in allowed:
         raise ScenarioError(path, f"got {_format.value(value)}, expected one of {_format.choices(allowed)}", source)
+
+
+def check_choices(s: Scenario) -> None:
+    """The choice fields again (scenario_builder.cpp's checkChoices): a spec changed in code has
+    not been through the reader, and the builders map an unknown string to a default."""
+    for path, value, allowed in (
+            ("surface.type", s.surface.type, SURFACE_TYPES), ("task.path.type", s.task.path.type, PATH_TYPES),
+            ("task.approach", s.task.approach, APPROACHES), ("controller.type", s.controller.type, CONTROLLER_TYPES),
+            ("controller.nav_form", s.controller.nav_form, NAV_FORMS),
+            ("controller.cross_term", s.controller.cross_term, CROSS_TERMS),
+            ("controller.field_rate", s.controller.field_rate, FIELD_RATES), ("plant.type", s.plant.type, PLANT_TYPES),
+            ("plant.gyroscopic", s.plant.gyroscopic, GYROSCOPIC_TERMS)):
+        _check_choice(path, value, s.source, allowed)
+    check_consistency(s)
 
 
 def check_consistency(s: Scenario) -> None:

@@ -81,3 +81,15 @@ def test_an_under_resolved_contact_is_warned_about():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         Simulation(_with_stiffness(m_eff * (0.1 / h) ** 2))  # ω·h = 0.1: silent
+
+
+@pytest.mark.parametrize("table,key", [("controller", "field_rate"), ("controller", "cross_term"),
+                                       ("plant", "gyroscopic"), ("controller", "nav_form")])
+def test_a_choice_changed_in_code_is_refused_by_name(table, key):
+    # A spec changed with dataclasses.replace has not been through the reader; the builders
+    # would map an unknown string to a default (scenario_builder.cpp's checkChoices is the C++ twin).
+    part = dataclasses.replace(getattr(PAPER, table), **{key: "bogus"})
+    with pytest.raises(ScenarioError) as info:
+        Simulation(dataclasses.replace(PAPER, **{table: part}))
+    assert info.value.field == f"{table}.{key}", str(info.value)
+    assert "got 'bogus', expected one of" in str(info.value)

@@ -339,6 +339,17 @@ TEST(ScenarioReader, DataDirectoryFromTheEnvironment) {
 TEST(ScenarioBuilder, ErrorsNameTheField) {
   const ScenarioSpec paper = paperScenarioSpec();
   ScenarioSpec s = paper;
+  // Choices changed in code, past the reader (tests/python/test_bounds.py has the twin).
+  s.controller.field_rate = "bogus";
+  EXPECT_NE(buildError(s).find("controller.field_rate: got 'bogus', expected one of \"forward\", \"central\""),
+            std::string::npos)
+      << buildError(s);
+  s = paper;
+  s.plant.gyroscopic = "bogus";
+  EXPECT_NE(buildError(s).find("plant.gyroscopic: got 'bogus', expected one of \"midpoint\", \"ode_implicit\""),
+            std::string::npos)
+      << buildError(s);
+  s = paper;
   s.faults.push.link = "no_link";
   EXPECT_NE(buildError(s).find("faults.push.link: got \"no_link\", expected \"tool\" or a link of the chain: "),
             std::string::npos)
