@@ -269,6 +269,8 @@ void bind_control(py::module_& m) {
             }
           },
           "the SurfacePath lifted into `path` (the task-space target of Track), or None")
+      .def_readwrite("path_parameter", &TaskPlan::path_parameter,
+                     "u of the path at every sample of `path` (LiftedPath.u_samples), or empty: the smoothstep")
       .def_readwrite("moves", &TaskPlan::moves, "moves in contact after the stabilization (a list of TaskMove)")
       .def_property_readonly("moves_duration", &TaskPlan::movesDuration, "every move with its hold (s)")
       .def_readwrite("track_settle", &TaskPlan::track_settle, "s")

@@ -16,6 +16,7 @@
 #include "bindings.hpp"
 #include "struct_helpers.hpp"
 #include "surfctl/geometry/belt_zone.hpp"
+#include "surfctl/reference/contact_move.hpp"
 #include "surfctl/reference/joint_trajectory.hpp"
 #include "surfctl/reference/lead_in_path.hpp"
 #include "surfctl/reference/spline_path.hpp"
@@ -333,6 +334,9 @@ void bind_reference(py::module_& m) {
       "a C² route in (s1, s2) from `from` to `to` keeping the tip clear of every region and obstacle");
 
   // ------------------------------------------------------------------ lifting
+  py::enum_<TimeScaling>(m, "TimeScaling", "How lift_path spends time along u (docs/reference.md §4)")
+      .value("UNIFORM", TimeScaling::Uniform)
+      .value("RATE_AWARE", TimeScaling::RateAware);
   py::class_<PathLiftingOptions> lift_opts(m, "PathLiftingOptions", "Options of lift_path. Keyword-constructible.");
   lift_opts.def(py::init([](const py::kwargs& kw) { return kwConstruct<PathLiftingOptions>(kw); }))
       .def_readwrite("alpha", &PathLiftingOptions::alpha, "|qd_d,i| <= alpha u_max,i")
@@ -342,6 +346,7 @@ void bind_reference(py::module_& m) {
       .def_readwrite("sample_period", &PathLiftingOptions::sample_period, "s")
       .def_readwrite("min_duration", &PathLiftingOptions::min_duration, "s")
       .def_readwrite("rate_weighted", &PathLiftingOptions::rate_weighted)
+      .def_readwrite("time_scaling", &PathLiftingOptions::time_scaling)
       .def_readwrite("null_space_gain", &PathLiftingOptions::null_space_gain)
       .def_readwrite("max_null_step", &PathLiftingOptions::max_null_step, "rad per step")
       .def_readwrite("singular_value_threshold", &PathLiftingOptions::singular_value_threshold)
@@ -357,6 +362,8 @@ void bind_reference(py::module_& m) {
 
   py::class_<LiftedPath>(m, "LiftedPath", "A lifted reference and what was measured on it.")
       .def_readonly("trajectory", &LiftedPath::trajectory)
+      .def_readonly("time_scaling", &LiftedPath::time_scaling)
+      .def_readonly("u_samples", &LiftedPath::u_samples, "the path's u at every sample of the trajectory")
       .def_readonly("duration", &LiftedPath::duration, "s")
       .def_readonly("alpha", &LiftedPath::alpha)
       .def_readonly("max_velocity_ratio", &LiftedPath::max_velocity_ratio, "max |qd_d,i| / u_max,i")
@@ -400,6 +407,38 @@ void bind_reference(py::module_& m) {
       "the condition when the path is refused.");
   m.def("lift_path_detailed", lift, py::arg("model"), py::arg("scene"), py::arg("belt"), py::arg("path"),
         py::arg("q0"), py::arg("options") = py::none(), "lift_path, returning a LiftedPath with the measured margins");
+
+  // A move planned for the whole arm: re-planned around where the body came too close (contact_move.hpp).
+  py::class_<RouteKeepOut>(m, "RouteKeepOut", "A ball the route's tip keeps clear of, like a region")
+      .def_property_readonly("center", [](const RouteKeepOut& k) { return Eigen::Vector3d(k.center); })
+      .def_readonly("radius", &RouteKeepOut::radius, "m")
+      .def_readonly("what", &RouteKeepOut::what);
+  py::class_<ContactMoveOptions> move_opts(m, "ContactMoveOptions",
+                                           "Options of plan_contact_move. Keyword-constructible.");
+  move_opts.def(py::init([](const py::kwargs& kw) { return kwConstruct<ContactMoveOptions>(kw); }))
+      .def_readwrite("route", &ContactMoveOptions::route)
+      .def_readwrite("lifting", &ContactMoveOptions::lifting)
+      .def_readwrite("max_replans", &ContactMoveOptions::max_replans)
+      .def_readwrite("keep_out_radius", &ContactMoveOptions::keep_out_radius, "m")
+      .def_readwrite("keep_out_growth", &ContactMoveOptions::keep_out_growth);
+  py::class_<ContactMove>(m, "ContactMove", "A move in contact: its route, the lifted reference, the re-plans")
+      .def_readonly("route", &ContactMove::route)
+      .def_readonly("lifted", &ContactMove::lifted)
+      .def_readonly("replans", &ContactMove::replans)
+      .def_readonly("keep_outs", &ContactMove::keep_outs);
+  m.def(
+      "plan_contact_move",
+      [](const RobotModel& model, const Scene& scene, const BeltZone& belt, const py::object& from,
+         const py::object& to, const py::object& q0, const ContactMoveOptions& options) {
+        const Eigen::VectorXd a = vectorArg(from, 2, "from"), b = vectorArg(to, 2, "to");
+        const Eigen::VectorXd q = vectorArg(q0, model.dof(), "q0");
+        model.checkConfiguration(q, "q0");
+        return planContactMove(model, scene, belt, Eigen::Vector2d(a[0], a[1]), Eigen::Vector2d(b[0], b[1]), q,
+                               options);
+      },
+      py::arg("model"), py::arg("scene"), py::arg("belt"), py::arg("from"), py::arg("to"), py::arg("q0"),
+      py::arg("options") = ContactMoveOptions(),
+      "plan_surface_route and lift_path, re-planned around where the arm's body came under the clearance margin");
 
   py::class_<PathClearance>(m, "PathClearance", "Smallest clearance of a path's tip to the regions and obstacles.")
       .def_readonly("min_clearance", &PathClearance::min_clearance, "m")

@@ -289,4 +289,5 @@ def build_lifting_options(s: Scenario, sample_period: Optional[float] = None, mi
         alpha=pl.alpha, sample_period=s.plant.period if sample_period is None else sample_period,
         min_duration=pl.min_duration if min_duration is None else min_duration,
         steps=pl.steps if steps is None else steps, joint_margin=pl.joint_margin,
-        clearance_margin=pl.clearance_margin)
+        clearance_margin=pl.clearance_margin,
+        time_scaling=_core.TimeScaling.RATE_AWARE if pl.time_scaling == "rate_aware" else _core.TimeScaling.UNIFORM)

@@ -18,7 +18,7 @@ from .errors import ScenarioError
 from .read_control_points import control_points_from_file, control_points_from_toml
 from .read_faults import read_faults, read_force_monitor
 from .spec import (
-    APPROACHES, CONTROLLER_TYPES, CROSS_TERMS, FIELD_RATES, GYROSCOPIC_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec, MoveSpec,
+    APPROACHES, TIME_SCALINGS, CONTROLLER_TYPES, CROSS_TERMS, FIELD_RATES, GYROSCOPIC_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec, MoveSpec,
     ObstacleSpec,
     PathSpec, PlantSpec, RegionSpec, RobotSpec, Scenario, SensorSpec, SimulationSpec, SurfaceSpec, TaskSpec,
     check_consistency,
@@ -200,7 +200,7 @@ _PATH_KEYS = {
     "raster": ("corner_s1s2", "width_s1", "height_s2", "passes", "start_at_target"),
     "none": (),
 }
-_LIFT_KEYS = ("alpha", "min_duration", "steps", "joint_margin", "clearance_margin", "laps", "lead_in")
+_LIFT_KEYS = ("alpha", "min_duration", "steps", "joint_margin", "clearance_margin", "laps", "lead_in", "time_scaling")
 
 
 def _read_path(data: Any, source: Optional[str]) -> PathSpec:
@@ -217,7 +217,8 @@ def _read_path(data: Any, source: Optional[str]) -> PathSpec:
         alpha=t.get("alpha", positive, d.alpha), min_duration=t.get("min_duration", non_negative, d.min_duration),
         steps=t.get("steps", integer, d.steps, 10), joint_margin=t.get("joint_margin", non_negative, d.joint_margin),
         clearance_margin=t.get("clearance_margin", non_negative, d.clearance_margin),
-        laps=t.get("laps", integer, d.laps, 1), lead_in=t.get("lead_in", positive, d.lead_in))
+        laps=t.get("laps", integer, d.laps, 1), lead_in=t.get("lead_in", positive, d.lead_in),
+        time_scaling=t.get("time_scaling", choice, d.time_scaling, TIME_SCALINGS))
     check_interval("task.path.alpha", kw["alpha"], source, lambda v: v <= 1.0, "in (0, 1]")
     check_interval("task.path.lead_in", kw["lead_in"], source, lambda v: v <= 1.0, "in (0, 1]")
     if kind == "ellipse":

@@ -149,6 +149,8 @@ class Simulation:
         if self.lifted is not None:
             self.plan.path = self.lifted.trajectory
             self.plan.surface_path = self.path  # the task-space target of Track
+            if self.lifted.time_scaling == _core.TimeScaling.RATE_AWARE:
+                self.plan.path_parameter = self.lifted.u_samples
             setup_checks.check_laps_run_length(s, self.lifted.trajectory.duration)
         try:
             self._sim = _core.Simulation(self.model, self.scene, self.belt, self.plan, self.params, self.options,
@@ -188,22 +190,17 @@ class Simulation:
         for field_name, move in legs:
             to = np.asarray(move.to_s1s2, dtype=float)
             what = f"the move from {_format.vector(end_params)} to {_format.vector(to)} "
+            options = _core.ContactMoveOptions(
+                route=_core.SurfaceRouteOptions(clearance_margin=move.clearance_margin),
+                lifting=_core.PathLiftingOptions(alpha=move.alpha, clearance_margin=move.clearance_margin,
+                                                 sample_period=s.plant.period))
             try:
-                route = _core.plan_surface_route(self.scene, self.belt, end_params, to,
-                                                 _core.SurfaceRouteOptions(clearance_margin=move.clearance_margin))
+                planned = _core.plan_contact_move(self.model, self.scene, self.belt, end_params, to, end_q, options)
             except (RuntimeError, ValueError) as exc:
-                raise ScenarioError(field_name, f"{what}cannot be planned: {exc}", s.source) from None
-            try:
-                why = _core.path_border_problem(self.belt, route.path)
-                if why:
-                    raise ValueError(why)
-                opts = _core.PathLiftingOptions(alpha=move.alpha, clearance_margin=move.clearance_margin,
-                                                sample_period=s.plant.period)
-                lifted = _core.lift_path_detailed(self.model, self.scene, self.belt, route.path, end_q, opts)
-            except (RuntimeError, ValueError) as exc:
-                raise ScenarioError(field_name, f"{what}cannot be tracked: {exc}", s.source) from None
+                raise ScenarioError(field_name, f"{what}{exc}", s.source) from None
+            route, lifted = planned.route, planned.lifted
             self.moves.append({"field": field_name, "from": end_params, "to": to, "route": route, "lifted": lifted,
-                               "hold": move.hold})
+                               "hold": move.hold, "replans": planned.replans, "keep_outs": planned.keep_outs})
             end_params, end_q = to, np.array(lifted.trajectory.q)[-1]
         return end_params, end_q
 

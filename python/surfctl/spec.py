@@ -18,7 +18,7 @@ from .errors import ScenarioError
 __all__ = [
     "Scenario", "RobotSpec", "BodySphereSpec", "SurfaceSpec", "ObstacleSpec", "RegionSpec", "PathSpec", "MoveSpec", "TaskSpec", "ControllerSpec",
     "PlantSpec", "SensorSpec", "SimulationSpec", "SensorFaultSpec", "PlantMismatchSpec", "PushSpec", "FaultSpec",
-    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS", "FIELD_RATES", "GYROSCOPIC_TERMS",
+    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "TIME_SCALINGS", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS", "FIELD_RATES", "GYROSCOPIC_TERMS",
     "check_consistency",
 ]
 
@@ -113,6 +113,7 @@ class PathSpec:
     laps: int = 1                            #: laps tracked back to back (an open joint path: back and forth)
     lead_in: float = 0.3                     #: share of u over which the destination merges onto a path that
                                              #: starts away from the target (LeadInPath); in (0, 1]
+    time_scaling: str = "uniform"            #: "uniform" or "rate_aware" (docs/reference.md §4)
 
 
 @dataclass(frozen=True)
@@ -320,6 +321,7 @@ class Scenario:
 SURFACE_TYPES = ("ellipsoid", "sphere", "plane", "cylinder", "bspline")
 PATH_TYPES = ("ellipse", "raster", "none")
 APPROACHES = ("direct", "nearest")
+TIME_SCALINGS = ("uniform", "rate_aware")
 CONTROLLER_TYPES = ("dynamic", "kinematic")
 PLANT_TYPES = ("ode", "double_integrator", "kinematic")
 NAV_FORMS = ("rk", "paper")

@@ -113,3 +113,24 @@ def test_nearest_lands_near_the_start_then_moves_to_the_target():
     force = np.asarray(log.normal_force)[moving]
     assert np.max(np.abs(force - s.task.desired_force)) <= 0.1 * s.task.desired_force
     assert sim.contact_step is not None and sim.contact_step <= 110  # measured 94; the direct approach: 934
+
+
+def test_nearest_on_the_paper_scenario_is_refused_after_re_planning_around_the_body():
+    # The C++ set-up gives the same message (MovesInContact.NearestApproachIsRefusedWhereTheArmCannotMakeTheMove):
+    # both call plan_contact_move, which re-plans around where the forearm came under O1.
+    with pytest.raises(ScenarioError) as info:
+        surfctl.Simulation(point_scenario(approach="nearest"))
+    text = str(info.value)
+    assert info.value.field == "task.approach"
+    assert "cannot be planned: no route in contact" in text
+    assert "enclosed by region 0, region 2, the arm's body ('link5/" in text
+    assert "x obstacle 0' at (s1, s2) = " in text and "(after 3 re-plans around the arm's body" in text
+
+
+def test_plan_contact_move_reports_its_re_plans_and_keep_outs():
+    sim = surfctl.Simulation(point_scenario(moves=(MoveSpec((-1.0, 0.3), 0.5),)))
+    move = sim.moves[0]
+    assert move["replans"] == 0 and list(move["keep_outs"]) == []
+    with pytest.raises(ValueError, match="max_replans = -1, expected >= 0"):
+        surfctl._core.plan_contact_move(sim.model, sim.scene, sim.belt, sim.target.params, (-1.0, 0.3), sim.q_target,
+                                        surfctl._core.ContactMoveOptions(max_replans=-1))

@@ -136,6 +136,12 @@ def test_value_ranges(paper_dict):
     expect_error(paper_dict, lambda d: d["task"]["path"].update(lead_in=-0.5), "task.path.lead_in", "got -0.5,",
                  "> 0")
     expect_error(paper_dict, lambda d: d["sensor"].update(seed=-1), "sensor.seed", ">= 0")
+    # The C++ reader's message (ScenarioReader.OutOfRangeValueIsNamedWithTheValue).
+    assert expect_error(paper_dict, lambda d: d["task"]["path"].update(time_scaling="fast"),
+                        "task.path.time_scaling").endswith(
+        "task.path.time_scaling: got 'fast', expected one of \"uniform\", \"rate_aware\"")
+    assert load_modified(paper_dict, lambda d: d["task"]["path"].update(time_scaling="rate_aware")).task.path.time_scaling \
+        == "rate_aware"
 
 
 def test_delta_too_large_for_the_curvature(paper_dict):

@@ -39,6 +39,8 @@
 #include "surfctl/reference/surface_path.hpp"
 #include "surfctl/reference/lead_in_path.hpp"
 #include "surfctl/reference/spline_path.hpp"
+#include "surfctl/reference/contact_move.hpp"
+#include "surfctl/reference/rate_aware_scaling.hpp"
 #include "surfctl/reference/surface_route.hpp"
 
 // control

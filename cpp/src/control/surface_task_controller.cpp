@@ -63,6 +63,11 @@ void TaskPlan::validate(int dof) const {
     throw std::invalid_argument("TaskPlan: path has " + std::to_string(path->dof()) + " joints; expected " +
                                 std::to_string(dof));
   }
+  if (path_parameter.size() > 0 && (!path || path_parameter.size() != path->sampleCount())) {
+    throw std::invalid_argument("TaskPlan: path_parameter has " + std::to_string(path_parameter.size()) +
+                                " entries; expected one per sample of path (" +
+                                std::to_string(path ? path->sampleCount() : 0) + ")");
+  }
   if (path_laps < 1) {
     throw std::invalid_argument("TaskPlan: path_laps = " + std::to_string(path_laps) + ", expected >= 1");
   }
@@ -173,6 +178,19 @@ Eigen::Vector3d SurfaceTaskController::targetOnPath(double u) const {
   return belt_.tipCenterAt(s.x(), s.y(), belt_.delta());  // the tip centre whose deepest point is on g'
 }
 
+double SurfaceTaskController::pathParameterAtTime(double local) const {
+  const double D = task_.path->duration();
+  if (task_.path_parameter.size() == 0) return pathParameterAt(D > 0.0 ? local / D : 1.0);
+  // The lifting's u at its samples, linear between them (the samples are the control
+  // period apart, so this is exact at the steps of a run on the lifting's grid).
+  const Eigen::VectorXd& us = task_.path_parameter;
+  const int last = static_cast<int>(us.size()) - 1;
+  const double pos = std::min(std::max(local / task_.path->period(), 0.0), static_cast<double>(last));
+  const int k = std::min(static_cast<int>(pos), std::max(last - 1, 0));
+  if (last == 0) return us[0];
+  return us[k] + (pos - k) * (us[k + 1] - us[k]);
+}
+
 void SurfaceTaskController::trackTarget(double u) {
   diag_.path_u = u;
   if (arc_.size() == 0) {
@@ -254,7 +272,7 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
     const bool reversed = !path_closed_ && (lap % 2 == 1);
     task_.path->sample(task_.path->startTime() + (reversed ? D - local : local), d.q_d, d.qd_d, d.qdd_d);
     if (reversed) d.qd_d = -d.qd_d;  // q(D − s): the velocity flips, the acceleration does not
-    trackTarget(pathParameterAt(D > 0.0 ? (reversed ? D - local : local) / D : 1.0));
+    trackTarget(pathParameterAtTime(reversed ? D - local : local));
   } else if (d.phase == TaskPhase::Move) {
     moveReference(d.phase_time);
   } else if (d.phase == TaskPhase::Done && !task_.path && !task_.moves.empty() && !d.approach_timed_out) {

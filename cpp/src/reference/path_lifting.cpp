@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include "surfctl/geometry/clearance_query.hpp"
+#include "surfctl/reference/rate_aware_scaling.hpp"
 
 namespace surfctl {
 
@@ -293,9 +295,10 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
         out.min_clearance_u = u;
       }
       if (c < o.clearance_margin) {
-        throw std::runtime_error("liftPath: the reference cannot be kept collision-free at u = " + fmtU(u) +
-                                 ": clearance '" + clearances.describe(worst) + "' = " + fmt(c) +
-                                 " m < required " + fmt(o.clearance_margin) + " m");
+        throw BodyClearanceError("liftPath: the reference cannot be kept collision-free at u = " + fmtU(u) +
+                                     ": clearance '" + clearances.describe(worst) + "' = " + fmt(c) +
+                                     " m < required " + fmt(o.clearance_margin) + " m",
+                                 u, clearances.describe(worst), c);
       }
     }
     cost.evaluate(model, data, q, clearances, grad);
@@ -328,25 +331,34 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
                 (12.0 * du * du);
   }
 
-  // 3. The duration: |q'_i(u)| s'(τ(u)) / T ≤ α u_max,i at every node (τ(u) does not depend
-  // on T, so this gives T directly).
+  // q(u) between the nodes is the quintic Hermite interpolant of (q, dq/du, d²q/du²) — a
+  // JointTrajectory whose "time" is u — so the q'(u) and q''(u) used below are its exact
+  // derivatives and q̇_d, q̈_d are consistent with q_d(t).
+  const JointTrajectory in_u(0.0, du, Q, Q1, Q2);
+
+  // 3. The duration. Uniform: |q'_i(u)| s'(τ(u)) / T ≤ α u_max,i at every node (τ(u) does not
+  // depend on T, so this gives T directly). Rate-aware: T = 15/8 ∫ r (rate_aware_scaling.hpp).
+  const bool rate_aware = o.time_scaling == TimeScaling::RateAware;
+  std::unique_ptr<RateAwareScaling> scaling;
   double T = 0.0;
-  for (int k = 0; k <= N; ++k) {
-    const double ds = smoothstep(smoothstepInverse(out.u_nodes[k])).ds;
-    for (int i = 0; i < n; ++i) T = std::max(T, std::abs(Q1(i, k)) * ds / (o.alpha * u_max[i]));
+  if (rate_aware) {
+    scaling = std::make_unique<RateAwareScaling>(in_u, o.alpha * u_max);
+    T = scaling->minimumDuration();
+  } else {
+    for (int k = 0; k <= N; ++k) {
+      const double ds = smoothstep(smoothstepInverse(out.u_nodes[k])).ds;
+      for (int i = 0; i < n; ++i) T = std::max(T, std::abs(Q1(i, k)) * ds / (o.alpha * u_max[i]));
+    }
   }
   T = std::max(T, o.min_duration);
 
-  // 4. Samples on the time grid; T grows if the bound is missed between nodes. q(u) between
-  // the nodes is the quintic Hermite interpolant of (q, dq/du, d²q/du²) — a JointTrajectory
-  // whose "time" is u — so the q'(u) and q''(u) used below are its exact derivatives and
-  // q̇_d, q̈_d are consistent with q_d(t).
-  const JointTrajectory in_u(0.0, du, Q, Q1, Q2);
+  // 4. Samples on the time grid; T grows if the bound is missed between nodes.
   const double h = o.sample_period;
   for (int attempt = 0;; ++attempt) {
     const long count = std::max(2L, static_cast<long>(std::ceil(T / h - 1e-9)) + 1);
     T = h * static_cast<double>(count - 1);
     Eigen::MatrixXd qs(n, count), qds(n, count), qdds(n, count);
+    Eigen::VectorXd us(count);
     Eigen::VectorXd qu(n), q1(n), q2(n);
     double max_ratio = 0.0, max_pos = 0.0, max_axis = 0.0;
     int max_joint = -1;
@@ -354,8 +366,13 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
       const double tau = static_cast<double>(j) / static_cast<double>(count - 1);
       const Smoothstep ss = smoothstep(tau);
       // in_u ends at N·du, which may round just below 1: stay inside it.
-      const double u = std::min(std::max(ss.s, 0.0), in_u.endTime());
-      const double ud = ss.ds / T, udd = ss.dds / (T * T);
+      double u = std::min(std::max(ss.s, 0.0), in_u.endTime());
+      double ud = ss.ds / T, udd = ss.dds / (T * T);
+      if (rate_aware) {
+        u = scaling->parameterAt(ss.s);
+        scaling->rates(u, ss.ds / T, ss.dds / (T * T), ud, udd);
+      }
+      us[j] = u;
       in_u.sample(u, qu, q1, q2);
       const TaskTarget t = targetAt(belt, path, u);
       // Re-project onto the task: the interpolant is within ~du³ of it; this puts the tip on
@@ -392,6 +409,10 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
     qds.col(count - 1).setZero();
     qdds.col(count - 1).setZero();
     out.trajectory = JointTrajectory(0.0, h, std::move(qs), std::move(qds), std::move(qdds));
+    us[0] = 0.0;
+    us[count - 1] = 1.0;
+    out.u_samples = std::move(us);
+    out.time_scaling = o.time_scaling;
     out.duration = T;
     out.max_velocity_ratio = max_ratio;
     out.max_velocity_joint = max_joint;

@@ -48,10 +48,22 @@ struct Grid {
         const Eigen::Vector2d s = at(i, j);
         const int k = index(i, j);
         tip[k] = b.tipCenterAt(s.x(), s.y(), b.delta());
-        clear[k] = tipClearanceAt(sc, b, s);
+        clear[k] = clearanceAt(s, tip[k]);
         weight[k] = costFactor(tip[k]);
       }
     }
+  }
+  /// tipClearanceAt, and the keep-outs as regions (x the tip centre at s).
+  PointClearance clearanceAt(const Eigen::Vector2d& s, const Eigen::Vector3d& x) const {
+    PointClearance c = tipClearanceAt(scene, belt, s);
+    for (const RouteKeepOut& k : options.keep_outs) {
+      const double d = (x - k.center).norm() - k.radius;
+      if (d < c.clearance) c = {d, k.what};
+    }
+    return c;
+  }
+  PointClearance clearanceAt(const Eigen::Vector2d& s) const {
+    return clearanceAt(s, belt.tipCenterAt(s.x(), s.y(), belt.delta()));
   }
   double costFactor(const Eigen::Vector3d& x) const {
     if (!(options.obstacle_standoff > 0.0)) return 1.0;
@@ -86,7 +98,7 @@ struct Grid {
     const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.25 * h))));
     for (int k = 0; k <= samples; ++k) {
       const Eigen::Vector2d s = a + (b - a) * (static_cast<double>(k) / samples);
-      if (!inside(s) || tipClearanceAt(scene, belt, s).clearance < margin) return false;
+      if (!inside(s) || clearanceAt(s).clearance < margin) return false;
     }
     return true;
   }
@@ -122,9 +134,9 @@ std::shared_ptr<const SplinePath> smoothed(const Grid& g, const std::vector<Eige
       why = "the smoothed curve leaves the parameter bounds at u = " + formatNumber(u);
       return nullptr;
     }
-    const PointClearance c = tipClearanceAt(g.scene, g.belt, s);
-    if (c.clearance < worst) worst = c.clearance, what = c.what;
     const Eigen::Vector3d x = g.belt.tipCenterAt(s.x(), s.y(), g.belt.delta());
+    const PointClearance c = g.clearanceAt(s, x);
+    if (c.clearance < worst) worst = c.clearance, what = c.what;
     if (k > 0) length += (x - prev).norm();
     prev = x;
   }
@@ -172,6 +184,15 @@ SurfaceRoute planSurfaceRoute(const Scene& scene, const BeltZone& belt, const Ei
     throw std::invalid_argument("planSurfaceRoute: obstacle_standoff = " + formatNumber(o.obstacle_standoff) +
                                 ", standoff_weight = " + formatNumber(o.standoff_weight) +
                                 ", expected finite values >= 0");
+  }
+  for (std::size_t k = 0; k < o.keep_outs.size(); ++k) {
+    const RouteKeepOut& ko = o.keep_outs[k];
+    if (!ko.center.allFinite() || !(ko.radius > 0.0) || !std::isfinite(ko.radius)) {
+      throw std::invalid_argument("planSurfaceRoute: keep_outs[" + std::to_string(k) + "] has centre (" +
+                                  formatNumber(ko.center.x()) + ", " + formatNumber(ko.center.y()) + ", " +
+                                  formatNumber(ko.center.z()) + ") and radius " + formatNumber(ko.radius) +
+                                  ", expected a finite centre and a finite radius > 0");
+    }
   }
   if (o.cells < 8) throw std::invalid_argument("planSurfaceRoute: cells = " + std::to_string(o.cells) + ", expected >= 8");
   if (o.check_samples < 10) {

@@ -547,6 +547,7 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
       lifting.steps = ps.steps;
       lifting.joint_margin = ps.joint_margin;
       lifting.clearance_margin = ps.clearance_margin;
+      lifting.time_scaling = ps.time_scaling == "rate_aware" ? TimeScaling::RateAware : TimeScaling::Uniform;
       lifted = liftPath(model, scene, *belt, *destination, planned.end_q, lifting);
     } catch (const ScenarioError&) {
       throw;
@@ -560,6 +561,7 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
   for (const PlannedMove& m : planned.moves) {
     plan.moves.push_back(TaskMove{std::make_shared<JointTrajectory>(m.lifted.trajectory), m.route.path, m.hold});
   }
+  if (lifted && lifted->time_scaling == TimeScaling::RateAware) plan.path_parameter = lifted->u_samples;
   plan.approach_timeout = s.task.approach_timeout;
   plan.stabilize_duration = s.task.stabilize_duration;
   plan.track_settle = s.task.track_settle;

@@ -2,7 +2,7 @@
 // that python/surfctl/simulation.py (Simulation._plan_moves) mirrors step for step, with the
 // same fields and messages.
 #include "surfctl/model/format.hpp"
-#include "surfctl/reference/path_border.hpp"
+#include "surfctl/reference/contact_move.hpp"
 #include "surfctl/scenario/scenario_builder.hpp"
 
 namespace surfctl {
@@ -61,21 +61,18 @@ PlannedMoves planMoves(const ScenarioSpec& s, const RobotModel& model, const Sce
     m.hold = leg.move.hold;
     const std::string what = "the move from " + pair(m.from) + " to " + pair(m.to) + " ";
     try {
-      SurfaceRouteOptions route;
-      route.clearance_margin = leg.move.clearance_margin;
-      m.route = planSurfaceRoute(scene, belt, m.from, m.to, route);
+      ContactMoveOptions options;
+      options.route.clearance_margin = leg.move.clearance_margin;
+      options.lifting.alpha = leg.move.alpha;
+      options.lifting.clearance_margin = leg.move.clearance_margin;
+      options.lifting.sample_period = s.plant.period;
+      ContactMove planned = planContactMove(model, scene, belt, m.from, m.to, out.end_q, options);
+      m.route = std::move(planned.route);
+      m.lifted = std::move(planned.lifted);
+      m.replans = planned.replans;
+      m.keep_outs = std::move(planned.keep_outs);
     } catch (const std::exception& e) {
-      throw ScenarioError(leg.field, what + "cannot be planned: " + e.what(), s.source);
-    }
-    try {
-      if (const std::string why = pathBorderProblem(belt, *m.route.path); !why.empty()) throw std::invalid_argument(why);
-      PathLiftingOptions lifting;
-      lifting.alpha = leg.move.alpha;
-      lifting.clearance_margin = leg.move.clearance_margin;
-      lifting.sample_period = s.plant.period;
-      m.lifted = liftPath(model, scene, belt, *m.route.path, out.end_q, lifting);
-    } catch (const std::exception& e) {
-      throw ScenarioError(leg.field, what + "cannot be tracked: " + e.what(), s.source);
+      throw ScenarioError(leg.field, what + e.what(), s.source);
     }
     out.end_params = m.to;
     out.end_q = m.lifted.trajectory.positions().rightCols<1>();

@@ -253,7 +253,8 @@ PathSpec parsePath(const Context& c, const toml::node* node) {
   if (kind == "ellipse") allowed.insert(allowed.end(), {"center_s1s2", "radii_s1s2", "start_angle", "reverse", "start_at_target"});
   if (kind == "raster") allowed.insert(allowed.end(), {"corner_s1s2", "width_s1", "height_s2", "passes", "start_at_target"});
   if (kind != "none") {
-    allowed.insert(allowed.end(), {"alpha", "min_duration", "steps", "joint_margin", "clearance_margin", "laps", "lead_in"});
+    allowed.insert(allowed.end(), {"alpha", "min_duration", "steps", "joint_margin", "clearance_margin", "laps", "lead_in",
+                                   "time_scaling"});
   }
   const Table t(c, "task.path", node, allowed);
   const PathSpec d;
@@ -268,6 +269,7 @@ PathSpec parsePath(const Context& c, const toml::node* node) {
   p.clearance_margin = t.num("clearance_margin", Range::NonNegative, d.clearance_margin);
   p.laps = t.integer("laps", d.laps, 1);
   p.lead_in = t.num("lead_in", Range::Positive, d.lead_in);
+  p.time_scaling = t.choice("time_scaling", d.time_scaling, {"uniform", "rate_aware"});
   if (p.alpha > 1.0) c.fail("task.path.alpha", "got " + formatNumber(p.alpha) + ", expected a number in (0, 1]");
   if (p.lead_in > 1.0) c.fail("task.path.lead_in", "got " + formatNumber(p.lead_in) + ", expected a number in (0, 1]");
   if (kind == "ellipse") {

@@ -165,6 +165,12 @@ TEST(ScenarioReader, OutOfRangeValueIsNamedWithTheValue) {
             "variant.toml: task.path.lead_in: got 1.5, expected a number in (0, 1]");
   EXPECT_EQ(parseError(paperWith("lead_in = 0.3", "lead_in = -0.5")),
             "variant.toml: task.path.lead_in: got -0.5, expected a number > 0");
+  // tests/python/test_scenario.py::test_value_ranges checks the same message.
+  EXPECT_EQ(parseError(paperWith("lead_in = 0.3", "lead_in = 0.3\ntime_scaling = \"fast\"")),
+            "variant.toml: task.path.time_scaling: got 'fast', expected one of \"uniform\", \"rate_aware\"");
+  EXPECT_EQ(parseScenario(paperWith("lead_in = 0.3", "lead_in = 0.3\ntime_scaling = \"rate_aware\""), "v.toml")
+                .task.path.time_scaling,
+            "rate_aware");
   EXPECT_EQ(parseError(paperWith("substeps = 5", "substeps = 0")),
             "variant.toml: plant.substeps: got 0, expected an integer >= 1");
   EXPECT_EQ(parseError(paperWith("seed = 0", "seed = 4294967296")),

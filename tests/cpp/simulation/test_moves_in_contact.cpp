@@ -126,13 +126,19 @@ TEST(MovesInContact, AMoveIntoARegionIsRefusedNamingTheMoveAndTheRegion) {
 }
 
 TEST(MovesInContact, NearestApproachIsRefusedWhereTheArmCannotMakeTheMove) {
-  // From the paper's start (left of the ellipsoid) the move to the target passes the wrist
-  // under O1: the lifted reference keeps only 0.019 m of the 0.02 m margin from it.
+  // From the paper's start the landing lies in a pocket on the left of the ellipsoid that
+  // regions 0 and 2 and the s1 seam close but for a gap between the two regions; every route
+  // through the gap takes the forearm (link5) under O1, 0.0193-0.0196 m from it (margin
+  // 0.02 m). The re-planning keeps the tip out of where that happened until the keep-outs
+  // and the regions enclose the landing, and the refusal names them all.
   ScenarioSpec spec = pointSpec();
   spec.task.approach = "nearest";
   const std::string e = test::buildError(spec);
   EXPECT_NE(e.find("task.approach: the move from"), std::string::npos) << e;
-  EXPECT_NE(e.find("x obstacle 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("cannot be planned: no route in contact"), std::string::npos) << e;
+  EXPECT_NE(e.find("enclosed by region 0, region 2, the arm's body ('link5/"), std::string::npos) << e;
+  EXPECT_NE(e.find("x obstacle 0' at (s1, s2) = "), std::string::npos) << e;
+  EXPECT_NE(e.find("(after 3 re-plans around the arm's body"), std::string::npos) << e;
 }
 
 TEST(MovesInContact, NearestApproachLandsNearTheStartThenMovesToTheTarget) {

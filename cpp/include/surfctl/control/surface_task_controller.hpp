@@ -49,6 +49,9 @@ struct TaskPlan {
   /// without it, the target is the tool point at q_d (optional; unused without `path`, so a
   /// plan whose path is removed in code keeps working).
   std::shared_ptr<const SurfacePath> surface_path;
+  /// The path's parameter u at every sample of `path` (LiftedPath::u_samples), for a time
+  /// scaling other than the smoothstep (the rate-aware one); empty: u = s(t/T) (optional).
+  Eigen::VectorXd path_parameter;
   /// Times the path is tracked back to back (≥ 1). A path that ends where it starts in
   /// joint space is repeated; any other is run back and forth (odd laps reversed in time),
   /// so every lap starts at rest where the last one ended.
@@ -142,6 +145,8 @@ class SurfaceTaskController {
   // read by interpolation per step: allocation-free).
   Eigen::VectorXd arc_;
   void trackTarget(double u);
+  /// u of the path at `local` seconds into a lap: TaskPlan::path_parameter, else the smoothstep.
+  double pathParameterAtTime(double local) const;
   void moveReference(double local);  // the Move phase's q_d and x_d, `local` s into the move
   /// The configuration and target held after the last move (or q_target when there is none).
   void holdAfterMoves();

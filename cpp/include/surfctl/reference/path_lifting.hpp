@@ -17,7 +17,10 @@
 //  3. Time scaling u(t) = s(t/T), the quintic smoothstep s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (C², at
 //     rest at both ends: s' = s'' = 0), with T the smallest duration (rounded up to a
 //     multiple of the sample period, and at least min_duration) for which
-//     |q̇_d,i| = |dq_i/du| u̇ ≤ α u_max,i at every node. α < 1 leaves the controller
+//     |q̇_d,i| = |dq_i/du| u̇ ≤ α u_max,i at every node. With time_scaling = RateAware the
+//     smoothstep runs on w(u), u re-parametrized by the joints' rate need, and T = 15/8 ∫ r
+//     (RateAwareScaling: the bound then holds at every instant, and a local peak of the need
+//     no longer sets the pace of the whole path). α < 1 leaves the controller
 //     (1 − α) u_max,i of every joint's rate for the feedback term f (the saturation of
 //     docs/design.md §3 needs |q̇_d,i| < u_max,i; α = 0.5 splits the budget evenly).
 //  4. Samples on the uniform time grid: dq/du and d²q/du² at the nodes from second-order
@@ -32,13 +35,16 @@
 //   the path's tip enters a surface region or an obstacle (region/obstacle index, clearance);
 //   s(u) leaves the surface's parameter bounds;
 //   the reference cannot stay inside the joint-limit margin (joint name, margin);
-//   the reference cannot stay collision-free (pair name, clearance);
+//   the reference cannot stay collision-free (pair name, clearance): a BodyClearanceError;
 //   the task cannot be tracked: the task Jacobian is singular, or Newton does not converge.
-// Re-planning is the caller's (pathTipClearance measures a candidate); shrinkEllipseToClear
+// Re-planning is the caller's (pathTipClearance measures a candidate; planContactMove re-plans a
+// move on a BodyClearanceError); shrinkEllipseToClear
 // is the simplest re-plan for an ellipse.
 // Bad inputs (q0 size, q0 not solving the task at u = 0, options) throw std::invalid_argument.
 #include <Eigen/Core>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "surfctl/geometry/belt_zone.hpp"
 #include "surfctl/reference/joint_trajectory.hpp"
@@ -48,6 +54,10 @@
 #include "surfctl/reference/surface_path.hpp"
 
 namespace surfctl {
+
+/// How liftPath spends time along u (step 3): `Uniform`, u(t) = s(t/T); `RateAware`, the
+/// path re-parametrized by its joints' rate need (RateAwareScaling, rate_aware_scaling.hpp).
+enum class TimeScaling { Uniform, RateAware };
 
 struct PathLiftingOptions {
   double alpha = 0.5;              ///< |q̇_d,i| ≤ α u_max,i; in (0, 1]
@@ -64,9 +74,27 @@ struct PathLiftingOptions {
   double singular_value_threshold = 1e-3;  ///< refuse below this smallest singular value of J
   double position_tolerance = 1e-10;       ///< m, at every node and sample
   double axis_tolerance = 1e-10;           ///< rad
+  TimeScaling time_scaling = TimeScaling::Uniform;
   int max_corrections = 20;        ///< Newton steps per node
   double start_tolerance = 1e-6;   ///< q0 must solve the task at u = 0 within this (m and rad)
   MarginCostOptions cost;
+};
+
+/// liftPath's refusal when the reference cannot be kept collision-free: which pair, how close
+/// and where on the path, so a planner can re-plan around the arm's body (planContactMove).
+/// A std::runtime_error with the same message as before; the other refusals are plain ones.
+class BodyClearanceError : public std::runtime_error {
+ public:
+  BodyClearanceError(const std::string& message, double u, std::string pair, double clearance)
+      : std::runtime_error(message), u_(u), pair_(std::move(pair)), clearance_(clearance) {}
+  double u() const { return u_; }                   ///< the path parameter of the first node that failed
+  const std::string& pair() const { return pair_; }  ///< "link5/2/6 x obstacle 0"
+  double clearance() const { return clearance_; }   ///< m, below the clearance margin
+
+ private:
+  double u_;
+  std::string pair_;
+  double clearance_;
 };
 
 /// The time scaling of liftPath: u = s(τ) for τ = t/T ∈ [0, 1] (clamped), the quintic
@@ -90,6 +118,10 @@ struct LiftedPath {
   double min_singular_value_u = 0.0;
   double max_position_error = 0.0;  ///< m, over the time samples
   double max_axis_error = 0.0;      ///< rad, over the time samples
+  TimeScaling time_scaling = TimeScaling::Uniform;  ///< the one used
+  /// u at every sample of `trajectory`: the path's point at that time (u = s(t/T) with the
+  /// uniform scaling); what a consumer tracking the path in task space needs.
+  Eigen::VectorXd u_samples;
   Eigen::VectorXd u_nodes;          ///< the dense grid in u (steps + 1)
   Eigen::MatrixXd q_nodes;          ///< dof × (steps + 1): q(u) at the nodes
 };

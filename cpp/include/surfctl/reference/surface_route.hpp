@@ -7,6 +7,9 @@
 // obstacle, by the clearance margin (the same check as liftPath's step 1), and, on a bounded
 // surface, the border margin. The planner:
 //
+// Keep-outs (options.keep_outs) count like regions for steps 1–4: a node, a shortcut or the
+// curve must keep the margin from them too.
+//
 //  1. Grid. A uniform grid over the surface's parameter bounds, `cells` nodes along the
 //     longer parameter (square cells in (s1, s2); a periodic parameter is not wrapped: a
 //     route does not cross its seam). A node is free when x(s) keeps margin + inflation
@@ -45,6 +48,14 @@
 
 namespace surfctl {
 
+/// A ball the tip centre must keep clear of, like a surface region: where following the
+/// route took the arm's body under the clearance margin (planContactMove adds them).
+struct RouteKeepOut {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< m, a tip centre on g′
+  double radius = 0.0;                               ///< m (> 0)
+  std::string what;                                  ///< why, for refusals: "the arm's body ('link5/2/6 x obstacle 0')"
+};
+
 struct SurfaceRouteOptions {
   double clearance_margin = 0.02;  ///< m, tip centre to every region and obstacle
   double inflation = 0.01;         ///< m added to the margin for grid nodes and shortcuts
@@ -52,13 +63,16 @@ struct SurfaceRouteOptions {
   int check_samples = 2000;        ///< values of u at which the smoothed curve is checked (>= 10)
   double obstacle_standoff = 0.25; ///< m, d_O: tip clearance to an obstacle below which the cost rises (>= 0)
   double standoff_weight = 20.0;   ///< w (>= 0; 0: the shortest route)
+  /// Balls kept clear by the clearance margin like regions (grid nodes with the inflation,
+  /// shortcuts, the smoothed curve); the endpoints are not checked against them.
+  std::vector<RouteKeepOut> keep_outs;
 };
 
 struct SurfaceRoute {
   std::shared_ptr<const SplinePath> path;  ///< from `from` (u = 0) to `to` (u = 1)
   int grid_nodes = 0;                      ///< nodes of the A* path (before shortcutting)
-  double min_clearance = 0.0;              ///< m, of the curve, over its check samples
-  std::string min_clearance_what;          ///< "region 1", "obstacle 0" (or "none")
+  double min_clearance = 0.0;              ///< m, of the curve, over its check samples (keep-outs count)
+  std::string min_clearance_what;          ///< "region 1", "obstacle 0", a keep-out's what (or "none")
   double length = 0.0;                     ///< m, the tip centre's chord length along the curve
 };
 

@@ -38,6 +38,8 @@ struct PlannedMove {
   SurfaceRoute route;
   LiftedPath lifted;
   double hold = 0.0;         ///< s
+  int replans = 0;           ///< re-plans around the arm's body (planContactMove)
+  std::vector<RouteKeepOut> keep_outs;  ///< what they kept the tip out of
 };
 
 /// task.approach and [[task.moves]]: the landing of the nearest approach (none for "direct")

@@ -105,6 +105,9 @@ struct PathSpec {
   /// Share of u over which the destination merges onto a path that starts away from the
   /// target (LeadInPath); in (0, 1].
   double lead_in = 0.3;
+  /// "uniform" (u = s(t/T)) or "rate_aware" (the path re-parametrized by its joints' rate
+  /// need, RateAwareScaling; docs/reference.md §4).
+  std::string time_scaling = "uniform";
 };
 
 /// [[task.moves]]: a move in contact to another surface point (docs/navigation.md §4.2).
