@@ -63,10 +63,11 @@ void TaskPlan::validate(int dof) const {
     throw std::invalid_argument("TaskPlan: path has " + std::to_string(path->dof()) + " joints; expected " +
                                 std::to_string(dof));
   }
-  if (path_parameter.size() > 0 && (!path || path_parameter.size() != path->sampleCount())) {
+  // Unused without a path (like surface_path), so a plan whose path is removed in code keeps working.
+  if (path && path_parameter.size() > 0 && path_parameter.size() != path->sampleCount()) {
     throw std::invalid_argument("TaskPlan: path_parameter has " + std::to_string(path_parameter.size()) +
-                                " entries; expected one per sample of path (" +
-                                std::to_string(path ? path->sampleCount() : 0) + ")");
+                                " entries; expected one per sample of path (" + std::to_string(path->sampleCount()) +
+                                ")");
   }
   if (path_laps < 1) {
     throw std::invalid_argument("TaskPlan: path_laps = " + std::to_string(path_laps) + ", expected >= 1");

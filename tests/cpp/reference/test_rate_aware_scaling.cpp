@@ -117,7 +117,9 @@ TEST(RateAwareScaling, TheJointRatesNeverExceedTheLimitAndTheReferenceIsC2) {
   double tip_err = 0.0;
   const LeadInPath destination(b.plan.surface_path, b.target.params, b.spec.task.path.lead_in);
   for (int k = 0; k < count; ++k) {
-    if (k > 0) ASSERT_GE(l.u_samples[k], l.u_samples[k - 1]) << k;
+    if (k > 0) {
+      ASSERT_GE(l.u_samples[k], l.u_samples[k - 1]) << k;
+    }
     b.model.forwardKinematics(data, q.col(k));
     const Eigen::Vector2d s = destination.params(l.u_samples[k]);
     tip_err = std::max(tip_err, (b.model.toolPoint(data) - b.belt.tipCenterAt(s.x(), s.y(), b.belt.delta())).norm());

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 
 #include "surfctl/scenario/scenario_builder.hpp"
 #include "surfctl/simulation/run_summary.hpp"
@@ -43,6 +44,15 @@ TEST(PaperLoopNearO1, RateAwareLoopPassingO1KeepsEveryClaimAndTracksFrom019m) {
   EXPECT_LE(built.lifted->duration, 19.5);
   EXPECT_LE(s.track_error_max_second_half, 5e-5);
   EXPECT_GE(obstacle, 0.02);
+  // The plan carries u(t); a plan whose path is removed in code still validates, a table of
+  // the wrong length does not.
+  ASSERT_EQ(built.plan.path_parameter.size(), built.plan.path->sampleCount());
+  TaskPlan plan = built.plan;
+  plan.path.reset();
+  EXPECT_NO_THROW(plan.validate(built.model.dof()));
+  plan = built.plan;
+  plan.path_parameter.conservativeResize(plan.path_parameter.size() - 1);
+  EXPECT_THROW(plan.validate(built.model.dof()), std::invalid_argument);
 }
 
 }  // namespace

@@ -50,7 +50,8 @@ struct TaskPlan {
   /// plan whose path is removed in code keeps working).
   std::shared_ptr<const SurfacePath> surface_path;
   /// The path's parameter u at every sample of `path` (LiftedPath::u_samples), for a time
-  /// scaling other than the smoothstep (the rate-aware one); empty: u = s(t/T) (optional).
+  /// scaling other than the smoothstep (the rate-aware one); empty: u = s(t/T) (optional;
+  /// unused without `path`).
   Eigen::VectorXd path_parameter;
   /// Times the path is tracked back to back (≥ 1). A path that ends where it starts in
   /// joint space is repeated; any other is run back and forth (odd laps reversed in time),
