@@ -158,6 +158,7 @@ void checkChoices(const ScenarioSpec& s) {
   one_of("surface.type", s.surface.type, {"ellipsoid", "sphere", "plane", "cylinder", "bspline"});
   one_of("task.path.type", s.task.path.type, {"ellipse", "raster", "none"});
   one_of("task.approach", s.task.approach, {"direct", "nearest"});
+  one_of("task.path.time_scaling", s.task.path.time_scaling, {"uniform", "rate_aware"});
   one_of("controller.type", s.controller.type, {"dynamic", "kinematic"});
   one_of("controller.nav_form", s.controller.nav_form, {"rk", "paper"});
   one_of("controller.cross_term", s.controller.cross_term, {"standard", "paper"});
@@ -547,6 +548,7 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
       lifting.steps = ps.steps;
       lifting.joint_margin = ps.joint_margin;
       lifting.clearance_margin = ps.clearance_margin;
+      lifting.time_scaling = ps.time_scaling == "rate_aware" ? TimeScaling::RateAware : TimeScaling::Uniform;
       lifted = liftPath(model, scene, *belt, *destination, planned.end_q, lifting);
     } catch (const ScenarioError&) {
       throw;
@@ -560,6 +562,7 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
   for (const PlannedMove& m : planned.moves) {
     plan.moves.push_back(TaskMove{std::make_shared<JointTrajectory>(m.lifted.trajectory), m.route.path, m.hold});
   }
+  if (lifted && lifted->time_scaling == TimeScaling::RateAware) plan.path_parameter = lifted->u_samples;
   plan.approach_timeout = s.task.approach_timeout;
   plan.stabilize_duration = s.task.stabilize_duration;
   plan.track_settle = s.task.track_settle;
