@@ -291,13 +291,21 @@ def _smoothstep_ds(u: np.ndarray) -> np.ndarray:
 
 
 def path_duration_estimate(s: Scenario, model: _core.RobotModel, q_nodes: np.ndarray, u_nodes: np.ndarray) -> float:
-    """T of the time scaling for the lifted nodes: max over nodes and joints of |dq_i/du| s' / (α u_max,i)."""
+    """T of the path's time scaling (task.path.time_scaling) for the lifted nodes, b_i = α u_max,i:
+    uniform, max over nodes and joints of |dq_i/du| s' / b_i; rate-aware, 15/8 ∫ r du with
+    r = √(‖dq/du / b‖_8² + f²) and f a tenth of the 8-norm's mean (RateAwareScaling,
+    docs/reference.md §4), here by the trapezoid rule on the nodes."""
     Q = np.asarray(q_nodes, dtype=float)          # (steps + 1) x dof
     u = np.asarray(u_nodes, dtype=float)
-    dq = np.gradient(Q, u, axis=0, edge_order=2)
-    u_max = np.asarray(model.velocity_limits, dtype=float)
-    ratio = np.abs(dq) * _smoothstep_ds(u)[:, None] / (s.task.path.alpha * u_max[None, :])
-    return max(float(ratio.max()), s.task.path.min_duration)
+    need = np.abs(np.gradient(Q, u, axis=0, edge_order=2)) / (s.task.path.alpha *
+                                                               np.asarray(model.velocity_limits, dtype=float)[None, :])
+    if s.task.path.time_scaling == "rate_aware":
+        p_norm = np.sum(need ** 8, axis=1) ** (1.0 / 8.0)
+        floor = 0.1 * np.trapezoid(p_norm, u) / (u[-1] - u[0])
+        T = 1.875 * float(np.trapezoid(np.sqrt(p_norm ** 2 + floor ** 2), u))
+    else:
+        T = float((need * _smoothstep_ds(u)[:, None]).max())
+    return max(T, s.task.path.min_duration)
 
 
 def check_path_time_scaling(sim) -> None:

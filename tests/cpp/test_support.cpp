@@ -30,11 +30,13 @@ const ScenarioSpec& paperSpec() {
   return spec;
 }
 
-ScenarioSpec paperSpecWithTheLoopAtTheTarget() {
+ScenarioSpec paperSpecWithALoopAtTheTarget() {
   ScenarioSpec spec = paperSpec();
   spec.task.path.start_at_target = true;
   spec.task.path.center_s1s2.reset();
+  spec.task.path.radii_s1s2 = Eigen::Vector2d(0.25, 0.15);
   spec.task.path.start_angle = 0.0;
+  spec.task.path.time_scaling = "uniform";
   return spec;
 }
 

@@ -24,9 +24,11 @@ Eigen::Isometry3d toolPoseAt(const RobotModel& model, const Eigen::VectorXd& q);
 /// instead of repeating its numbers.
 const ScenarioSpec& paperSpec();
 
-/// paperSpec() with its loop started at the target (start_at_target, start_angle 0): the path
-/// without the lead-in the paper's own start 0.19 m away needs (docs/navigation.md §4.1).
-ScenarioSpec paperSpecWithTheLoopAtTheTarget();
+/// paperSpec() with a loop started at the target (start_at_target, start_angle 0), without the
+/// lead-in the paper's own start 0.19 m away needs (docs/navigation.md §4.1): the ellipse of
+/// radii (0.25, 0.15) rad to the left of the target with the uniform time scaling, whose lifting
+/// docs/scenario.md §4 measures (the paper's own loop passes O1 and needs the rate-aware scaling).
+ScenarioSpec paperSpecWithALoopAtTheTarget();
 
 /// The message of the ScenarioError that buildScenario(spec) throws; "" when it builds.
 std::string buildError(const ScenarioSpec& spec);

@@ -352,10 +352,14 @@ def test_path_that_cannot_be_time_scaled_under_the_velocity_limits(paper_dict):
                  "100000", "at most 3600")
 
 
-def test_path_duration_estimate_matches_the_lifting():
-    sim = surfctl.Simulation(load_scenario("paper"))
+# The paper's loop: rate-aware (its own) estimated 18.578 s, lifted 18.58 s (rounded up to the
+# period); uniform estimated 49.774 s, lifted 49.8875 s (2.3e-3 under: a node-wise estimate of
+# the wrist's sharp peak of need near O1).
+@pytest.mark.parametrize("time_scaling, rel", [("rate_aware", 5e-4), ("uniform", 3e-3)])
+def test_path_duration_estimate_matches_the_lifting(paper_dict, time_scaling, rel):
+    sim = surfctl.Simulation(load_modified(paper_dict, lambda d: d["task"]["path"].update(time_scaling=time_scaling)))
     T = setup_checks.path_duration_estimate(sim.scenario, sim.model, sim.lifted.q_nodes, sim.lifted.u_nodes)
-    assert T == pytest.approx(sim.lifted.duration, rel=2e-3)
+    assert T == pytest.approx(sim.lifted.duration, rel=rel)
 
 
 def test_obstacles_overlapping_the_surface_or_the_robot_base(paper_dict):

@@ -466,11 +466,11 @@ TEST(JointTrajectory, SampleIsAllocationFree) {
 
 // ------------------------------------------------------------------ path lifting
 
-/// The scenario's tracking loop (paper.toml's [task.path], docs/scenario.md §4) started at the
-/// target: an ellipse in (s1, s2) on the −y side where the robot is, clear of the regions.
-/// (The paper scenario starts it 0.19 m away and reaches it by a lead-in, lead_in_path.hpp.)
+/// A loop started at the target (test::paperSpecWithALoopAtTheTarget, docs/scenario.md §4): an
+/// ellipse in (s1, s2) on the −y side where the robot is, clear of the regions. (The paper
+/// scenario's own loop starts 0.19 m away and is reached by a lead-in, lead_in_path.hpp.)
 EllipsePath scenarioPath(const Eigen::Vector2d& target) {
-  return dynamic_cast<const EllipsePath&>(*buildSurfacePath(test::paperSpecWithTheLoopAtTheTarget(), target));
+  return dynamic_cast<const EllipsePath&>(*buildSurfacePath(test::paperSpecWithALoopAtTheTarget(), target));
 }
 
 TEST(PathLifting, EllipseOnTheFrontTracksTheSurfaceWithinLimits) {

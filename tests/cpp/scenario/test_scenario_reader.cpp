@@ -90,10 +90,11 @@ TEST(ScenarioReader, PaperSpecValues) {
   EXPECT_EQ(s.task.track_settle, 1.0);
   EXPECT_EQ(s.task.path.type, "ellipse");
   EXPECT_FALSE(s.task.path.start_at_target);  // the path starts 0.19 m from the target (a lead-in)
-  EXPECT_EQ(*s.task.path.center_s1s2, Eigen::Vector2d(-1.0357, 0.3854));
-  EXPECT_EQ(s.task.path.start_angle, 4.34);
+  EXPECT_EQ(*s.task.path.center_s1s2, Eigen::Vector2d(-1.35, 0.3));
+  EXPECT_EQ(s.task.path.start_angle, 5.32);
   EXPECT_EQ(s.task.path.lead_in, 0.3);
-  EXPECT_EQ(*s.task.path.radii_s1s2, Eigen::Vector2d(0.25, 0.15));
+  EXPECT_EQ(*s.task.path.radii_s1s2, Eigen::Vector2d(0.4, 0.15));
+  EXPECT_EQ(s.task.path.time_scaling, "rate_aware");
   EXPECT_EQ(s.task.path.alpha, 0.5);
   EXPECT_EQ(s.task.path.steps, 1000);  // defaults of what the file leaves out
   EXPECT_EQ(s.task.path.laps, 1);
@@ -166,11 +167,11 @@ TEST(ScenarioReader, OutOfRangeValueIsNamedWithTheValue) {
   EXPECT_EQ(parseError(paperWith("lead_in = 0.3", "lead_in = -0.5")),
             "variant.toml: task.path.lead_in: got -0.5, expected a number > 0");
   // tests/python/test_scenario.py::test_value_ranges checks the same message.
-  EXPECT_EQ(parseError(paperWith("lead_in = 0.3", "lead_in = 0.3\ntime_scaling = \"fast\"")),
+  EXPECT_EQ(parseError(paperWith("time_scaling = \"rate_aware\"", "time_scaling = \"fast\"")),
             "variant.toml: task.path.time_scaling: got 'fast', expected one of \"uniform\", \"rate_aware\"");
-  EXPECT_EQ(parseScenario(paperWith("lead_in = 0.3", "lead_in = 0.3\ntime_scaling = \"rate_aware\""), "v.toml")
+  EXPECT_EQ(parseScenario(paperWith("time_scaling = \"rate_aware\"", "time_scaling = \"uniform\""), "v.toml")
                 .task.path.time_scaling,
-            "rate_aware");
+            "uniform");
   EXPECT_EQ(parseError(paperWith("substeps = 5", "substeps = 0")),
             "variant.toml: plant.substeps: got 0, expected an integer >= 1");
   EXPECT_EQ(parseError(paperWith("seed = 0", "seed = 4294967296")),
@@ -286,7 +287,7 @@ TEST(ScenarioReader, OtherSurfaceTypesAndPaths) {
   // The unknown key reported is the first in the file, as in Python.
   EXPECT_NE(parseError(raster).find("task.path.center_s1s2: unknown key"), std::string::npos) << parseError(raster);
   std::string ok = raster;
-  for (const char* line : {"center_s1s2 = [-1.0357, 0.3854]", "start_angle = 4.34", "radii_s1s2 = [0.25, 0.15]"}) {
+  for (const char* line : {"center_s1s2 = [-1.35, 0.3]", "start_angle = 5.32", "radii_s1s2 = [0.4, 0.15]"}) {
     ok.erase(ok.find(line), std::string(line).size());
   }
   ok.replace(ok.find("lead_in = 0.3"), std::string("lead_in = 0.3").size(), "lead_in = 0.3\nstart_at_target = true");

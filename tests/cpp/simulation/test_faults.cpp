@@ -213,11 +213,11 @@ TEST(SimulationWithFaults, DropoutZeroesTheSensedForceOnlyInItsWindow) {
   EXPECT_EQ(zeroed, 20);  // 50 ms at 400 Hz
 }
 
-/// The paper's loop placed to start at the target: laps repeat a path only without a lead-in
-/// (the paper's own path starts 0.19 m away, docs/navigation.md §4.1).
+/// A loop that starts at the target (test::paperSpecWithALoopAtTheTarget): laps repeat a path
+/// only without a lead-in (the paper's own path starts 0.19 m away, docs/navigation.md §4.1).
 const BuiltScenario& paperLoopFromTheTarget() {
   static const BuiltScenario s = [] {
-    ScenarioSpec spec = test::paperSpecWithTheLoopAtTheTarget();
+    ScenarioSpec spec = test::paperSpecWithALoopAtTheTarget();
     spec.robot.urdf = test::dataPath("pa10.urdf");
     return buildScenario(spec);
   }();

@@ -1,8 +1,8 @@
-// The paper scenario with a loop that passes O1 within its influence distance, as the
-// paper's Fig. 4 path passes an obstacle (docs/scenario.md §5, "Not near an obstacle"): a
-// whole run on the ODE plant with the rate-aware time scaling. The same loop with the
-// uniform scaling needs 49.9 s (tests/cpp/reference/test_rate_aware_scaling.cpp); here it
-// runs in 18.6 s, starts 0.19 m from the stabilization target (Fig. 6) and keeps every claim.
+// The paper scenario's loop passes O1 within its influence distance, as the paper's Fig. 4
+// path passes an obstacle (docs/scenario.md §5): a whole run on the ODE plant with the
+// rate-aware time scaling. The same loop with the uniform scaling needs 49.9 s
+// (tests/cpp/reference/test_rate_aware_scaling.cpp); here it runs in 18.6 s, starts 0.19 m
+// from the stabilization target (Fig. 6) and keeps every claim.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,11 +17,8 @@ namespace surfctl {
 namespace {
 
 TEST(PaperLoopNearO1, RateAwareLoopPassingO1KeepsEveryClaimAndTracksFrom019m) {
-  ScenarioSpec spec = test::paperSpec();
-  spec.task.path.center_s1s2 = Eigen::Vector2d(-1.35, 0.3);
-  spec.task.path.radii_s1s2 = Eigen::Vector2d(0.4, 0.15);
-  spec.task.path.start_angle = 5.32;
-  spec.task.path.time_scaling = "rate_aware";
+  const ScenarioSpec& spec = test::paperSpec();
+  ASSERT_EQ(spec.task.path.time_scaling, "rate_aware");
   const BuiltScenario built = buildScenario(spec);
   auto sim = makeSimulation(built);
   sim->run();

@@ -22,11 +22,15 @@
 namespace surfctl {
 namespace {
 
-/// The paper's spec with short stabilization and settle (the claims do not depend on them).
+/// The paper's spec with short stabilization and settle (the claims do not depend on them),
+/// and the uniform (smoothstep) time scaling: these tests build their own short ellipses and
+/// time the merge by the smoothstep's u(t) (pathParameterAt); the times stated below were
+/// measured with it. The paper's own rate-aware loop is tested whole in test_paper_scenario.
 ScenarioSpec shortSpec() {
   ScenarioSpec s = test::paperSpec();
   s.task.stabilize_duration = 1.0;
   s.task.track_settle = 0.5;
+  s.task.path.time_scaling = "uniform";
   return s;
 }
 
