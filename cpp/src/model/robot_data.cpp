@@ -15,6 +15,8 @@ RobotData::Impl::Impl(const RobotModel::Impl& m) : model(&m), revision(m.revisio
   link_pose.assign(m.desc.links.size(), Eigen::Isometry3d::Identity());
   axis_world.assign(m.desc.joints.size(), Eigen::Vector3d::UnitZ());
   origin_world.assign(m.desc.joints.size(), Eigen::Vector3d::Zero());
+  dynamics_pose.assign(m.desc.links.size(), Eigen::Isometry3d::Identity());
+  crba = detail::CompositeRigidBodyWorkspace(m.desc.joints.size());
   buildSolvers();
 }
 
@@ -24,6 +26,8 @@ RobotData::Impl::Impl(const Impl& o)
       link_pose(o.link_pose),
       axis_world(o.axis_world),
       origin_world(o.origin_world),
+      dynamics_pose(o.dynamics_pose),
+      crba(o.crba),
       q_kdl(o.q_kdl),
       qd_kdl(o.qd_kdl),
       qdd_kdl(o.qdd_kdl),

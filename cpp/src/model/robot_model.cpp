@@ -290,17 +290,15 @@ void RobotModel::checkData(const RobotData& data, const char* who) const {
 }
 
 // ---------------------------------------------------------------- kinematics
-void RobotModel::forwardKinematics(RobotData& data, const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  assert(data.isFor(*this));
-  const Impl& m = *impl_;
-  RobotData::Impl& d = *data.impl_;
-  const auto& links = m.desc.links;
-  d.link_pose[0] = m.world_T_base;
+void RobotModel::Impl::placeLinks(const Eigen::Isometry3d& frame_T_base, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  std::vector<Eigen::Isometry3d>& frame_T_link) const {
+  const auto& links = desc.links;
+  frame_T_link[0] = frame_T_base;
   for (std::size_t k = 1; k < links.size(); ++k) {
     const LinkInfo& link = links[k];
     Eigen::Isometry3d parent_T_link = link.parent_T_link_at_zero;
     if (link.joint_index >= 0) {
-      const JointInfo& joint = m.desc.joints[static_cast<std::size_t>(link.joint_index)];
+      const JointInfo& joint = desc.joints[static_cast<std::size_t>(link.joint_index)];
       const double qi = q[link.joint_index];
       if (joint.type == JointType::Prismatic) {
         parent_T_link.translation() += parent_T_link.linear() * (joint.axis * qi);
@@ -308,13 +306,21 @@ void RobotModel::forwardKinematics(RobotData& data, const Eigen::Ref<const Eigen
         parent_T_link.linear() = parent_T_link.linear() * Eigen::AngleAxisd(qi, joint.axis).toRotationMatrix();
       }
     }
-    d.link_pose[k] = d.link_pose[k - 1] * parent_T_link;
-    if (link.joint_index >= 0) {
-      const auto j = static_cast<std::size_t>(link.joint_index);
-      // The axis is fixed in the child frame and the child frame sits on the joint.
-      d.axis_world[j] = d.link_pose[k].linear() * m.desc.joints[j].axis;
-      d.origin_world[j] = d.link_pose[k].translation();
-    }
+    frame_T_link[k] = frame_T_link[k - 1] * parent_T_link;
+  }
+}
+
+void RobotModel::forwardKinematics(RobotData& data, const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  assert(data.isFor(*this));
+  const Impl& m = *impl_;
+  RobotData::Impl& d = *data.impl_;
+  m.placeLinks(m.world_T_base, q, d.link_pose);
+  for (const JointInfo& joint : m.desc.joints) {
+    // The axis is fixed in the child frame and the child frame sits on the joint.
+    const auto j = static_cast<std::size_t>(&joint - m.desc.joints.data());
+    const Eigen::Isometry3d& T = d.link_pose[static_cast<std::size_t>(joint.link_index)];
+    d.axis_world[j] = T.linear() * joint.axis;
+    d.origin_world[j] = T.translation();
   }
 }
 
@@ -391,9 +397,17 @@ void RobotModel::massMatrix(RobotData& data, const Eigen::Ref<const Eigen::Vecto
   assert(data.isFor(*this));
   requireDynamics(*impl_);
   RobotData::Impl& d = *data.impl_;
-  d.q_kdl.data = q;
-  checkKdl(d.dyn_param->JntToMass(d.q_kdl, d.M_kdl), "JntToMass");
-  M = d.M_kdl.data;
+  // M does not depend on where the base is placed (the kinetic energy of a motion does not),
+  // so the links are placed in the base frame: no digits lost to a base far from the origin.
+  impl_->placeLinks(Eigen::Isometry3d::Identity(), q, d.dynamics_pose);
+  detail::compositeRigidBodyMassMatrix(impl_->desc, d.dynamics_pose, d.crba, M);
+}
+
+void RobotModel::massMatrixAtKinematics(const RobotData& kinematics, RobotData& workspace,
+                                       Eigen::Ref<Eigen::MatrixXd> M) const {
+  assert(kinematics.isFor(*this) && workspace.isFor(*this));
+  requireDynamics(*impl_);
+  detail::compositeRigidBodyMassMatrix(impl_->desc, kinematics.impl_->link_pose, workspace.impl_->crba, M);
 }
 
 void RobotModel::coriolis(RobotData& data, const Eigen::Ref<const Eigen::VectorXd>& q,

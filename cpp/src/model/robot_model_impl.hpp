@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "model/composite_rigid_body.hpp"
 #include "model/urdf_chain.hpp"
 #include "surfctl/model/robot_data.hpp"
 #include "surfctl/model/robot_model.hpp"
@@ -33,6 +34,10 @@ struct RobotModel::Impl {
   std::uint64_t revision = nextModelRevision();
 
   int dof() const { return static_cast<int>(desc.joints.size()); }
+  /// frame_T_link of every link at q with the base link at frame_T_base (forward kinematics
+  /// without the joint axes).
+  void placeLinks(const Eigen::Isometry3d& frame_T_base, const Eigen::Ref<const Eigen::VectorXd>& q,
+                  std::vector<Eigen::Isometry3d>& frame_T_link) const;
 };
 
 struct RobotData::Impl {
@@ -44,6 +49,11 @@ struct RobotData::Impl {
   // Kinematics (world frame), filled by RobotModel::forwardKinematics.
   std::vector<Eigen::Isometry3d> link_pose;
   std::vector<Eigen::Vector3d> axis_world, origin_world;
+
+  // The mass matrix's own link poses (massMatrix leaves the kinematics above alone) and the
+  // composite-rigid-body algorithm's storage.
+  std::vector<Eigen::Isometry3d> dynamics_pose;
+  detail::CompositeRigidBodyWorkspace crba;
 
   // KDL workspace and solvers, built for the model's gravity seen in its base frame.
   KDL::JntArray q_kdl, qd_kdl, qdd_kdl, tau_kdl;

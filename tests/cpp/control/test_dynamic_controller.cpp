@@ -87,8 +87,9 @@ TEST(DynamicController, BacksteppingLawMatchesAHandComputation) {
   ASSERT_GT((pi1_forward - pi1).norm(), 1e-9 * (1.0 + pi1.norm())) << "the two differences must be told apart";
   EXPECT_LT((d.pi1 - pi1_forward).norm(), 1e-9 * (1.0 + pi1.norm()));
   // U = π1 − π2 ξ − k_V ∇V; y = U + q̈_d; τ = M y + C q̇ + G at the period's predicted
-  // midpoint (q + ½T q̇ + ⅛T² y, q̇ + ½T y), + J_v(q)ᵀ F, from KDL's three separate solvers
-  // (the controller uses one Newton–Euler pass).
+  // midpoint (q + ½T q̇ + ⅛T² y, q̇ + ½T y), + J_v(q)ᵀ F, from the model's three separate
+  // queries (M by the composite-rigid-body algorithm, C q̇ and G by KDL; the controller uses one
+  // Newton–Euler pass).
   const Eigen::VectorXd U = pi1 - params.pi2 * xi - params.cross_gain * grad;
   const Eigen::VectorXd y = U + qdd_d;
   Eigen::MatrixXd M(7, 7), J(6, 7);

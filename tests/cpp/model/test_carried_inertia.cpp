@@ -1,8 +1,9 @@
 // The masses of links off the chain in the dynamics (docs/body-model.md, "Links off the
 // chain"): a hand and a finger carried by the tool link are lumped into its segment. The
-// oracle is KDL on the same arm with the hand and the finger put on the chain as fixed
-// segments (the finger joint frozen into its origin at the held position): KDL's own recursion
-// then carries them, with none of the lumping code involved.
+// oracle is the same arm with the hand and the finger put on the chain as fixed segments (the
+// finger joint frozen into its origin at the held position): the recursions themselves (KDL's
+// for G, C q̇ and the inverse dynamics, the composite-rigid-body algorithm for M) then carry
+// them, with none of the lumping code involved.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -105,8 +105,10 @@ TEST(RobotData, ResultsMatchTheSingleObjectModel) {
   EXPECT_DOUBLE_EQ(r.J(0, 0), -0x1.c1015fd4fc75p-3);
   EXPECT_DOUBLE_EQ(r.J(2, 3), -0x1.77e95ce32b0dap-2);
   EXPECT_DOUBLE_EQ(r.J(5, 6), 0x1.97a3c3231a362p-2);
-  EXPECT_DOUBLE_EQ(r.M(0, 0), 0x1.0fc77ded67296p+0);
-  EXPECT_DOUBLE_EQ(r.M(1, 3), 0x1.397f328e23d8p+0);
+  // M is no longer KDL's JntToMass but the composite-rigid-body algorithm: the same values to
+  // rounding (model/test_composite_rigid_body.cpp), not to the bit.
+  EXPECT_NEAR(r.M(0, 0), 0x1.0fc77ded67296p+0, 1e-14);
+  EXPECT_NEAR(r.M(1, 3), 0x1.397f328e23d8p+0, 1e-14);
   EXPECT_DOUBLE_EQ(r.g(1), 0x1.febb05918f68fp+4);
   EXPECT_DOUBLE_EQ(r.g(3), -0x1.1dde2a04fae98p+3);
   EXPECT_DOUBLE_EQ(r.tau(0), 0x1.4b573e00d6229p-2);

@@ -232,6 +232,7 @@ TEST(RobotModel, QueriesAllocateNothing) {
     sink += model.pointPosition(data, 5, Eigen::Vector3d::UnitX());
     sink += model.jointAxisWorld(data, 2) + model.jointOriginWorld(data, 2);
     model.massMatrix(data, q, M);
+    model.massMatrixAtKinematics(data, data, M);
     model.coriolis(data, q, qd, c);
     model.gravityTorque(data, q, g);
     model.inverseDynamics(data, q, qd, qd, tau);

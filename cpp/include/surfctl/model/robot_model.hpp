@@ -1,7 +1,8 @@
 #pragma once
 // RobotModel: a serial arm read from URDF (urdfdom) into a KDL chain we build ourselves
-// (no kdl_parser). Forward kinematics and Jacobians are our own code on that chain; the
-// dynamics (M, C q̇, G, inverse dynamics) are Orocos KDL's solvers.
+// (no kdl_parser). Forward kinematics, Jacobians and the mass matrix (the composite-rigid-body
+// algorithm) are our own code on that chain; C q̇, G and inverse dynamics are Orocos KDL's
+// solvers.
 //
 // Model / Data (in the spirit of Pinocchio): a RobotModel is the description (links,
 // joints, inertials, limits, base placement, gravity, tool offset). Every query is const
@@ -225,13 +226,19 @@ class RobotModel {
   const Eigen::Vector3d& jointAxisWorld(const RobotData& data, int joint) const;
   const Eigen::Vector3d& jointOriginWorld(const RobotData& data, int joint) const;
 
-  // ---------------------------------------------------------------- dynamics (KDL)
-  // All allocation-free, outputs pre-sized; they use data's KDL scratch and solvers and
-  // leave its kinematics alone. They throw std::logic_error when the model has no
+  // ---------------------------------------------------------------- dynamics
+  // All allocation-free, outputs pre-sized; they use data's dynamics scratch (KDL's solvers,
+  // the mass matrix's own link poses) and leave its kinematics alone. They throw std::logic_error when the model has no
   // inertials (hasDynamics() is false) — a setup error, never a hot-path one for a
   // model that passed that check.
-  /// Joint-space inertia matrix M(q), dof×dof.
+  /// Joint-space inertia matrix M(q), dof×dof, exactly symmetric: the composite-rigid-body
+  /// algorithm in the world frame (model/composite_rigid_body.hpp; docs/dynamics.md).
   void massMatrix(RobotData& data, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::MatrixXd> M) const;
+  /// The same M at the q of the last forwardKinematics(kinematics, q), from those link poses
+  /// instead of placing the links again (`workspace` holds the algorithm's scratch; both must
+  /// be for this model). It works in the world frame about the base origin, so it differs from
+  /// massMatrix(q) by rounding only (≈ 1e-15 relative near the origin, 2e-14 at 40 m).
+  void massMatrixAtKinematics(const RobotData& kinematics, RobotData& workspace, Eigen::Ref<Eigen::MatrixXd> M) const;
   /// The Coriolis and centrifugal torques C(q, q̇) q̇.
   void coriolis(RobotData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                 const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> c) const;
