@@ -131,8 +131,7 @@ int DynamicController::clampToRateBox(const Eigen::Ref<const Eigen::VectorXd>& q
   return clamped;
 }
 
-void DynamicController::boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                          const Eigen::Ref<const Eigen::VectorXd>& qd) {
+void DynamicController::boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& qd) {
   const std::optional<BeltZone>& belt = kin_.navigation().belt();
   if (!belt) return;
   DynamicDiagnostics& d = diag_;
@@ -148,7 +147,7 @@ void DynamicController::boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd
   const bool touching = contact.gap <= 0.0;
   if (!touching && gap_next > 0.0 && -outward_next <= std::sqrt(2.0 * a_b * gap_next)) return;
 
-  m.massMatrix(data_, q, M_);
+  m.massMatrixAtKinematics(kin_.navigation().kinematics(), data_, M_);  // the nominal evaluation's FK, at q
   llt_.compute(M_);
   if (llt_.info() != Eigen::Success) return;  // M is positive definite for a physical model
   normal_k_ = normal_q_;
@@ -267,7 +266,7 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
     }
     if (params_.contact_speed_guard && (params_.contact_stiffness > 0.0 || params_.contact_damping > 0.0) &&
         params_.rate_guard_margin > 0.0) {
-      boundContactSpeed(q, qd);
+      boundContactSpeed(qd);
     }
   }
 

@@ -143,7 +143,9 @@ class DynamicController {
   /// Sets the guard's box to q̇ + T y ∈ ±fraction·u_max, clamps y into it, returns how many
   /// components it moved.
   int clampToRateBox(const Eigen::Ref<const Eigen::VectorXd>& qd, double fraction, Eigen::VectorXd& y);
-  void boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd);
+  /// The contact-speed bound on y (dynamic_controller.cpp); its M is taken from the nominal
+  /// evaluation's forward kinematics, which are at q.
+  void boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd>& qd);
   /// The tool Jacobian J6_ at q, computed at most once per step (the contact-speed bound and
   /// the contact compensation both need it), from the forward kinematics of the nominal
   /// navigation evaluation at q — the navigation function's last one in step().
