@@ -107,16 +107,18 @@ def test_dynamics_match_pinocchio_on_the_whole_urdf(case):
     assert model.moving_mass == pytest.approx(total, rel=1e-12), (model.moving_mass, total)
     rng = np.random.default_rng(13)
     lower, upper = (np.asarray(v) for v in model.position_limits)
-    worst = 0.0
+    worst = worst_mass = 0.0
     for _ in range(10):
         q = rng.uniform(np.maximum(lower, -3.0), np.minimum(upper, 3.0))
         qd, qdd = rng.normal(size=model.dof), rng.normal(size=model.dof)
-        errors = (relative(np.asarray(model.mass_matrix(q)), oracle.mass_matrix(q)),
-                  relative(np.asarray(model.gravity(q)), oracle.gravity(q)),
+        # M: surfctl's composite-rigid-body algorithm against Pinocchio's; G and τ: KDL's RNE.
+        mass = relative(np.asarray(model.mass_matrix(q)), oracle.mass_matrix(q))
+        errors = (mass, relative(np.asarray(model.gravity(q)), oracle.gravity(q)),
                   relative(np.asarray(model.inverse_dynamics(q, qd, qdd)), oracle.rnea(q, qd, qdd)))
+        worst_mass = max(worst_mass, mass)
         worst = max(worst, *errors)
-    print(f"{case}: worst relative error {worst:.1e}")
-    assert worst < 1e-9
+    print(f"{case}: worst relative error {worst:.1e} (M {worst_mass:.1e})")
+    assert worst < 1e-12  # measured ≤ 8e-16 (2026-12-15)
 
 
 def test_the_hand_would_be_missed_without_its_mass():
