@@ -44,4 +44,10 @@ std::string formatNumber(double value) {
   return out;
 }
 
+std::string formatVector(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  std::string out = "(";
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i == 0 ? "" : ", ") + formatNumber(v[i]);
+  return out + ")";
+}
+
 }  // namespace surfctl

@@ -13,10 +13,6 @@ namespace surfctl {
 
 namespace {
 
-std::string pointText(const Eigen::Vector2d& s) {
-  return "(" + formatNumber(s.x()) + ", " + formatNumber(s.y()) + ")";
-}
-
 /// What the re-planning did, for the end of a refusal ("" when it did nothing).
 std::string history(int replans, const std::vector<RouteKeepOut>& added) {
   if (replans == 0) return "";
@@ -24,8 +20,7 @@ std::string history(int replans, const std::vector<RouteKeepOut>& added) {
                     " around the arm's body, keeping the tip out of";
   for (std::size_t k = 0; k < added.size(); ++k) {
     const RouteKeepOut& ko = added[k];
-    out += (k == 0 ? " " : "; ") + formatNumber(ko.radius) + " m around (" + formatNumber(ko.center.x()) + ", " +
-           formatNumber(ko.center.y()) + ", " + formatNumber(ko.center.z()) + ") for " + ko.what;
+    out += (k == 0 ? " " : "; ") + formatNumber(ko.radius) + " m around " + formatVector(ko.center) + " for " + ko.what;
   }
   return out + ")";
 }
@@ -88,7 +83,7 @@ ContactMove planContactMove(const RobotModel& model, const Scene& scene, const B
       }
       if (!near) {
         route_options.keep_outs.push_back(
-            {x, o.keep_out_radius, "the arm's body ('" + e.pair() + "' at (s1, s2) = " + pointText(s) + ")"});
+            {x, o.keep_out_radius, "the arm's body ('" + e.pair() + "' at (s1, s2) = " + formatVector(s) + ")"});
         near = &route_options.keep_outs.back();
       } else {
         near->radius *= o.keep_out_growth;

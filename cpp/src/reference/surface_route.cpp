@@ -15,10 +15,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string pointText(const Eigen::Vector2d& s) {
-  return "(" + formatNumber(s.x()) + ", " + formatNumber(s.y()) + ")";
-}
-
 /// The uniform grid over the parameter bounds, with each node's tip centre and clearance
 /// computed once.
 struct Grid {
@@ -169,8 +165,8 @@ PointClearance tipClearanceAt(const Scene& scene, const BeltZone& belt, const Ei
 
 SurfaceRoute planSurfaceRoute(const Scene& scene, const BeltZone& belt, const Eigen::Vector2d& from,
                               const Eigen::Vector2d& to, const SurfaceRouteOptions& o) {
-  if (!from.allFinite()) throw std::invalid_argument("planSurfaceRoute: from = " + pointText(from) + " is not finite");
-  if (!to.allFinite()) throw std::invalid_argument("planSurfaceRoute: to = " + pointText(to) + " is not finite");
+  if (!from.allFinite()) throw std::invalid_argument("planSurfaceRoute: from = " + formatVector(from) + " is not finite");
+  if (!to.allFinite()) throw std::invalid_argument("planSurfaceRoute: to = " + formatVector(to) + " is not finite");
   if (!(o.clearance_margin >= 0.0) || !std::isfinite(o.clearance_margin)) {
     throw std::invalid_argument("planSurfaceRoute: clearance_margin = " + formatNumber(o.clearance_margin) +
                                 ", expected a finite value >= 0");
@@ -188,9 +184,8 @@ SurfaceRoute planSurfaceRoute(const Scene& scene, const BeltZone& belt, const Ei
   for (std::size_t k = 0; k < o.keep_outs.size(); ++k) {
     const RouteKeepOut& ko = o.keep_outs[k];
     if (!ko.center.allFinite() || !(ko.radius > 0.0) || !std::isfinite(ko.radius)) {
-      throw std::invalid_argument("planSurfaceRoute: keep_outs[" + std::to_string(k) + "] has centre (" +
-                                  formatNumber(ko.center.x()) + ", " + formatNumber(ko.center.y()) + ", " +
-                                  formatNumber(ko.center.z()) + ") and radius " + formatNumber(ko.radius) +
+      throw std::invalid_argument("planSurfaceRoute: keep_outs[" + std::to_string(k) + "] has centre " +
+                                  formatVector(ko.center) + " and radius " + formatNumber(ko.radius) +
                                   ", expected a finite centre and a finite radius > 0");
     }
   }
@@ -200,12 +195,12 @@ SurfaceRoute planSurfaceRoute(const Scene& scene, const BeltZone& belt, const Ei
                                 ", expected >= 10");
   }
   if ((to - from).norm() <= 1e-9) {
-    throw std::runtime_error("the move ends where it starts, at " + pointText(to));
+    throw std::runtime_error("the move ends where it starts, at " + formatVector(to));
   }
   const auto endpoint = [&](const char* which, const Eigen::Vector2d& s) {
     const PointClearance c = tipClearanceAt(scene, belt, s);
     if (c.clearance < o.clearance_margin) {
-      throw std::runtime_error(std::string("the ") + which + " (s1, s2) = " + pointText(s) + " lies " +
+      throw std::runtime_error(std::string("the ") + which + " (s1, s2) = " + formatVector(s) + " lies " +
                                (c.what == "the border" ? "within the border margin of the surface"
                                                        : "inside the clearance margin of " + c.what + " (tip clearance " +
                                                              formatNumber(c.clearance) + " m, expected >= " +
@@ -216,7 +211,7 @@ SurfaceRoute planSurfaceRoute(const Scene& scene, const BeltZone& belt, const Ei
   endpoint("end", to);
   const Grid g(scene, belt, o);
   if (!g.inside(from) || !g.inside(to)) {
-    throw std::runtime_error("the move from " + pointText(from) + " to " + pointText(to) +
+    throw std::runtime_error("the move from " + formatVector(from) + " to " + formatVector(to) +
                              " leaves the surface's parameter bounds");
   }
   const double node_margin = o.clearance_margin + o.inflation;
@@ -272,7 +267,7 @@ SurfaceRoute planSurfaceRoute(const Scene& scene, const BeltZone& belt, const Ei
     if (reached < 0) {
       std::string names;
       for (const std::string& b : blockers) names += (names.empty() ? "" : ", ") + b;
-      throw std::runtime_error("no route in contact from " + pointText(from) + " to " + pointText(to) +
+      throw std::runtime_error("no route in contact from " + formatVector(from) + " to " + formatVector(to) +
                                ": the end is enclosed by " + (names.empty() ? std::string("nothing reachable") : names) +
                                " (tip clearance margin " + formatNumber(o.clearance_margin) + " m + " +
                                formatNumber(o.inflation) + " m of inflation, a grid of " + std::to_string(g.n1) +
@@ -316,7 +311,7 @@ SurfaceRoute planSurfaceRoute(const Scene& scene, const BeltZone& belt, const Ei
     route.path = smoothed(g, dense, o, route, why);
   }
   if (!route.path) {
-    throw std::runtime_error("no smooth route in contact from " + pointText(from) + " to " + pointText(to) + ": " +
+    throw std::runtime_error("no smooth route in contact from " + formatVector(from) + " to " + formatVector(to) + ": " +
                              why + " (expected >= " + formatNumber(o.clearance_margin) + " m)");
   }
   return route;

@@ -9,8 +9,6 @@ namespace surfctl {
 
 namespace {
 
-std::string pair(const Eigen::Vector2d& s) { return "(" + formatNumber(s.x()) + ", " + formatNumber(s.y()) + ")"; }
-
 /// Landing and target closer than this in (s1, s2) need no move between them.
 constexpr double kSamePoint = 1e-9;
 
@@ -59,7 +57,7 @@ PlannedMoves planMoves(const ScenarioSpec& s, const RobotModel& model, const Sce
     m.from = out.end_params;
     m.to = leg.move.to_s1s2;
     m.hold = leg.move.hold;
-    const std::string what = "the move from " + pair(m.from) + " to " + pair(m.to) + " ";
+    const std::string what = "the move from " + formatVector(m.from) + " to " + formatVector(m.to) + " ";
     try {
       ContactMoveOptions options;
       options.route.clearance_margin = leg.move.clearance_margin;

@@ -55,6 +55,8 @@ TEST(FormatNumber, ShortestRoundTrip) {
   EXPECT_EQ(formatNumber(0.1 + 0.2), "0.30000000000000004");
   EXPECT_EQ(formatNumber(std::nan("")), "nan");
   EXPECT_EQ(formatNumber(-HUGE_VAL), "-inf");
+  EXPECT_EQ(formatVector(Eigen::Vector2d(-2.384, 0.25)), "(-2.384, 0.25)");
+  EXPECT_EQ(formatVector(Eigen::Vector3d(1.0, 1e-9, 0.0)), "(1.0, 1e-09, 0.0)");
 }
 
 TEST(ScenarioReader, PaperSpecValues) {
