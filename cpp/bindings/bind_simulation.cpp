@@ -195,6 +195,7 @@ void bind_simulation(py::module_& m) {
       .value("FORCE_MISMATCH", SimEventType::ForceMismatch)
       .value("FORCE_MISMATCH_CLEARED", SimEventType::ForceMismatchCleared)
       .value("FORCE_UNREACHABLE", SimEventType::ForceUnreachable)
+      .value("APPROACH_STALLED", SimEventType::ApproachStalled)
       .def_property_readonly("label", [](SimEventType t) { return std::string(toString(t)); });
 
   py::class_<SimEvent>(m, "SimEvent", "One event of a run: type, step, index (joint/pair/phase...), value, fatal")
@@ -207,7 +208,7 @@ void bind_simulation(py::module_& m) {
       .def_readonly("fatal", &SimEvent::fatal)
       .def_readonly("body_sphere", &SimEvent::body_sphere, "collision: the body sphere (-1: the tool tip)")
       .def_readonly("other", &SimEvent::other, "collision: the other body sphere, obstacle index or -1 (surface)")
-      .def_readonly("bound", &SimEvent::bound, "force_unreachable: the depth limit, m")
+      .def_readonly("bound", &SimEvent::bound, "force_unreachable: the depth limit, m; approach_stalled: the tool's distance to the destination, m")
       .def("__repr__", [](const SimEvent& e) {
         std::ostringstream o;
         o << "<SimEvent " << toString(e.type) << " step=" << e.step << " index=" << e.index << " value=" << e.value

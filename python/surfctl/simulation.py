@@ -302,6 +302,10 @@ class Simulation:
         if e.type == T.FORCE_UNREACHABLE:
             reason = _core.DepthLimit(e.index).description
             return f"force unreachable: needs ≈ {e.value:.3g} m depth, limit {e.bound:.3g} m ({reason})"
+        if e.type == T.APPROACH_STALLED:
+            return (f"approach stalled: V = {e.value:.4g} has not fallen by 0.1 % for 2 s, the tool "
+                    f"{e.bound:.3g} m from the destination (a local minimum of the navigation function, "
+                    f"or a saddle the dynamics hold)")
         if e.type == T.COLLISION:
             parts = self._sim.collision_description(e)
             return collision_name(e.index) + (f": {parts}" if parts else "")

@@ -26,6 +26,7 @@ const char* toString(SimEventType type) {
     case SimEventType::ForceMismatch: return "force_mismatch";
     case SimEventType::ForceMismatchCleared: return "force_mismatch_cleared";
     case SimEventType::ForceUnreachable: return "force_unreachable";
+    case SimEventType::ApproachStalled: return "approach_stalled";
   }
   return "unknown";
 }
@@ -58,9 +59,33 @@ void Simulation::monitor(Period& p) {
   checkEvents(p);
 }
 
+// ApproachStalled: V must fall by this share of its best value within this window. The
+// approach's V falls by orders of magnitude in a second or two when it works (the paper's
+// reaches the belt in 2.3 s); a run held at a local minimum of V or on a saddle the
+// dynamics hold moves V by far less than 0.1 % around a fixed value (docs/navigation.md §5).
+constexpr double kApproachStallWindow = 2.0;        // s
+constexpr double kApproachStallTolerance = 1e-3;
+
+void Simulation::checkApproachProgress(const Period& p) {
+  const TaskDiagnostics& d = *p.diag;
+  if (stall_reported_ || d.phase != TaskPhase::Approach || d.mode != NavigationMode::A) return;
+  const double V = controller_->navigation().V;
+  if (!std::isfinite(V)) return;
+  if (V < stall_best_V_ * (1.0 - kApproachStallTolerance)) {
+    stall_best_V_ = V;
+    stall_best_t_ = p.t;
+  } else if (p.t - stall_best_t_ >= kApproachStallWindow) {
+    stall_reported_ = true;
+    const std::size_t before = events_.size();
+    addEvent(SimEventType::ApproachStalled, -1, V, false);
+    if (events_.size() > before) events_.back().bound = (tool_true_ - d.x_d).norm();
+  }
+}
+
 void Simulation::checkEvents(const Period& p) {
   const TaskDiagnostics& d = *p.diag;
   const int n = model_->dof();
+  checkApproachProgress(p);
   if (d.phase_changed) addEvent(SimEventType::PhaseChange, static_cast<int>(d.phase), p.t, false);
   if (d.transition == ModeSwitch::Transition::EnteredBelt) {
     addEvent(SimEventType::ModeToB, -1, d.h, false);
@@ -100,7 +125,10 @@ void Simulation::checkEvents(const Period& p) {
   }
   if (d.approach_timed_out) {
     addEvent(SimEventType::ApproachTimeout, -1, p.t, true);
-    stop("the approach (mode A) did not reach the belt zone before approach_timeout");
+    stop(stall_reported_ ? "the approach (mode A) did not reach the belt zone before approach_timeout: it had "
+                           "stalled (the approach_stalled event: V held still, a local minimum of the navigation "
+                           "function or a saddle the dynamics hold)"
+                         : "the approach (mode A) did not reach the belt zone before approach_timeout");
   }
 }
 

@@ -10,6 +10,7 @@
 // stops the run with a stated reason; everything logged until then is kept.
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -78,6 +79,11 @@ enum class SimEventType {
   /// The force loop cannot reach F_d (ForceAdaptationState::unreachable): value = the depth
   /// the estimate says F_d needs, bound = the depth limit (m), index = the DepthLimit.
   ForceUnreachable,
+  /// The approach has made no progress: V has not fallen by 0.1 % of its best value for 2 s
+  /// (value = V, bound = the tool's distance to the destination's tool point, m). Not fatal
+  /// (approach_timeout still ends the run): it says why — a local minimum of the navigation
+  /// function, or a saddle the dynamics hold (docs/navigation.md §5).
+  ApproachStalled,
 };
 const char* toString(SimEventType type);
 
@@ -168,6 +174,7 @@ class Simulation {
   void applySensorFaults(double t);
   void monitorForce(const TaskDiagnostics& diag, const Eigen::Vector3d& tool_point);
   void checkEvents(const Period& p);
+  void checkApproachProgress(const Period& p);  // the ApproachStalled event
   void reportPlantEvents(double t);
   void checkPlantRates(Period& p);              // the joint rates at the physics rate
   const Eigen::VectorXd& torqueWithPush(double t);
@@ -207,6 +214,8 @@ class Simulation {
   double force_error_ = 0.0, mismatch_time_ = 0.0;
   bool mismatch_active_ = false;
   bool force_unreachable_ = false;  // the force loop's last unreachable flag (ForceUnreachable events)
+  double stall_best_V_ = std::numeric_limits<double>::infinity(), stall_best_t_ = 0.0;  // ApproachStalled
+  bool stall_reported_ = false;
   int max_steps_ = 0;
 };
 
