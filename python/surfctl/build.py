@@ -103,7 +103,8 @@ def build_surface(spec: SurfaceSpec) -> _core.Surface:
     if spec.type == "sphere":
         return _core.Sphere(spec.center, spec.radius)
     if spec.type == "plane":
-        return _core.Plane(_pose(spec.position, spec.rpy), spec.half_extents[0], spec.half_extents[1])
+        return _core.Plane(_pose(spec.position, spec.rpy), spec.half_extents[0], spec.half_extents[1],
+                           spec.thickness)
     if spec.type == "cylinder":
         return _core.Cylinder(_pose(spec.position, spec.rpy), spec.radius, spec.half_length)
     if spec.type == "bspline":

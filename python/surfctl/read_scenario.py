@@ -96,7 +96,7 @@ def _read_package_paths(data: Any, source: Optional[str]) -> Tuple[str, ...]:
 _SURFACE_KEYS = {
     "ellipsoid": ("center", "semi_axes", "rotation_rpy"),
     "sphere": ("center", "radius"),
-    "plane": ("position", "rpy", "half_extents"),
+    "plane": ("position", "rpy", "half_extents", "thickness"),
     "cylinder": ("position", "rpy", "radius", "half_length"),
     "bspline": ("degree", "control_points", "control_points_file", "flip_normal", "thickness"),
 }
@@ -162,6 +162,7 @@ def _read_surface(data: Any, source: Optional[str], base_dir: Optional[Path] = N
         kw["position"] = t.get("position", vector, d.position, 3)
         kw["rpy"] = t.get("rpy", vector, d.rpy, 3)
         kw["half_extents"] = t.need("half_extents", positive_vector, 2)
+        kw["thickness"] = t.get("thickness", positive, d.thickness)
     elif kind == "bspline":
         kw.update(_read_bspline(t, source, base_dir))
     else:  # cylinder

@@ -71,7 +71,7 @@ class SurfaceSpec:
     control_points: Tuple[Tuple[Vec3, ...], ...] = ()
     control_points_file: str = ""            #: bspline: the file as the scenario names it ("" when inline)
     flip_normal: bool = False                #: bspline: the free side is -(dg/ds1 x dg/ds2)
-    thickness: float = 0.2                   #: m, bspline: the slab behind the patch
+    thickness: float = 0.2                   #: m, plane, bspline: the slab behind the patch
     stiffness: float = 100.0                 #: K_e, N/m
     damping: float = 0.0                     #: c_e, N s/m
     friction: float = 0.0                    #: Coulomb mu

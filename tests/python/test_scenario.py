@@ -232,6 +232,15 @@ def test_other_surface_types(paper_dict):
     def plane(d):
         d["surface"] = {"type": "plane", "position": [0, 0, 0], "half_extents": [0.5, 0.5], "stiffness": 50.0}
     assert load_modified(paper_dict, plane).surface.half_extents == (0.5, 0.5)
+    assert load_modified(paper_dict, plane).surface.thickness == 0.2  # the slab behind it, by default
+
+    def thick_plane(d):
+        d["surface"] = {"type": "plane", "position": [0, 0, 0], "half_extents": [0.5, 0.5], "thickness": 0.4,
+                        "stiffness": 50.0}
+    thick = load_modified(paper_dict, thick_plane)
+    assert thick.surface.thickness == 0.4
+    from surfctl.build import build_surface
+    assert build_surface(thick.surface).solid_half_thickness() == pytest.approx(0.2)
 
 
 # --------------------------------------------------------------------------- bad input (issue 8, docs/bad-input.md)

@@ -264,7 +264,9 @@ std::shared_ptr<const Surface> buildSurface(const ScenarioSpec& s) {
   try {
     if (f.type == "ellipsoid") return std::make_shared<Ellipsoid>(f.center, f.semi_axes, rpyMatrix(f.rotation_rpy));
     if (f.type == "sphere") return std::make_shared<Sphere>(f.center, f.radius);
-    if (f.type == "plane") return std::make_shared<Plane>(pose(f.position, f.rpy), f.half_extents[0], f.half_extents[1]);
+    if (f.type == "plane") {
+      return std::make_shared<Plane>(pose(f.position, f.rpy), f.half_extents[0], f.half_extents[1], f.thickness);
+    }
     if (f.type == "cylinder") return std::make_shared<Cylinder>(pose(f.position, f.rpy), f.radius, f.half_length);
     if (f.type == "bspline") return std::make_shared<BSplineSurface>(f.control_points, f.degree, f.flip_normal, f.thickness);
   } catch (const std::invalid_argument& e) {

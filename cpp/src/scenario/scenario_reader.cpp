@@ -164,7 +164,7 @@ SurfaceSpec parseSurface(const Context& c, const toml::node* node, const std::st
   static const std::map<std::string, std::vector<std::string>> kKeys = {
       {"ellipsoid", {"center", "semi_axes", "rotation_rpy"}},
       {"sphere", {"center", "radius"}},
-      {"plane", {"position", "rpy", "half_extents"}},
+      {"plane", {"position", "rpy", "half_extents", "thickness"}},
       {"cylinder", {"position", "rpy", "radius", "half_length"}},
       {"bspline", {"degree", "control_points", "control_points_file", "flip_normal", "thickness"}}};
   std::vector<std::string> allowed = {"type"};
@@ -192,6 +192,7 @@ SurfaceSpec parseSurface(const Context& c, const toml::node* node, const std::st
     s.rpy = t.vector3("rpy", d.rpy);
     s.half_extents = t.vector2Need("half_extents");
     requireEach(c, "surface.half_extents", s.half_extents);
+    s.thickness = t.num("thickness", Range::Positive, d.thickness);
   } else if (kind == "bspline") {
     parseBSpline(c, t, base_dir, s);
   } else {

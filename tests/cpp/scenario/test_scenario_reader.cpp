@@ -282,6 +282,15 @@ TEST(ScenarioReader, OtherSurfaceTypesAndPaths) {
   const std::shared_ptr<const Surface> p = buildSurface(plane);
   EXPECT_EQ(p->typeName(), "Plane");
   EXPECT_NEAR(p->signedDistance(Eigen::Vector3d(0.0, 0.0, 0.3)), 0.2, 1e-12);
+  EXPECT_EQ(p->solidHalfThickness(), 0.1);  // the 0.2 m slab by default
+  // The slab's thickness: 0.4 m, so a point 0.15 m below the patch is still nearest its top face.
+  const ScenarioSpec thick = parseScenario(paperWithSurface(
+      "type = \"plane\"\nposition = [0, 0, 0.1]\nhalf_extents = [0.5, 0.4]\nthickness = 0.4\nstiffness = 50"));
+  EXPECT_EQ(thick.surface.thickness, 0.4);
+  EXPECT_EQ(buildSurface(thick)->solidHalfThickness(), 0.2);
+  EXPECT_NE(parseError(paperWithSurface("type = \"plane\"\nhalf_extents = [0.5, 0.4]\nthickness = -1\nstiffness = 50"))
+                .find("surface.thickness"),
+            std::string::npos);
   EXPECT_EQ(parseError(paperWithSurface("type = \"cylinder\"\nradius = 0.3\nstiffness = 100")),
             "variant.toml: surface.half_length: missing required field");
 
