@@ -83,13 +83,15 @@ void bind_control(py::module_& m) {
       .def_readwrite("outlier_periods", &ForceAdaptationParams::outlier_periods)
       .def_readwrite("stiffness_ratio_max", &ForceAdaptationParams::stiffness_ratio_max)
       .def_readwrite("body_clearance_margin", &ForceAdaptationParams::body_clearance_margin, "m")
+      .def_readwrite("work_region_allowance", &ForceAdaptationParams::work_region_allowance,
+                     "m: how far the tool may stray from its reference while the depth adapts")
       .def("validate", &ForceAdaptationParams::validate)
       .def("copy", [](const ForceAdaptationParams& p) { return ForceAdaptationParams(p); })
       .def("__repr__", [](const py::object& self) {
         return fieldRepr(self, "ForceAdaptationParams",
                          {"enabled", "desired_force", "stiffness", "bandwidth", "max_depth_rate", "depth_margin",
                           "forgetting_time", "outlier_gate", "outlier_periods", "stiffness_ratio_max",
-                          "body_clearance_margin"});
+                          "body_clearance_margin", "work_region_allowance"});
       });
 
   py::class_<DynamicControllerParams> dyn_params(m, "DynamicControllerParams",

@@ -239,6 +239,18 @@ void bind_simulation(py::module_& m) {
           },
           py::arg("progress") = py::none(), "step until the end; progress(step, capacity) every 400 steps")
       .def_property_readonly("finished", &Simulation::finished)
+      .def_property_readonly(
+          "force_work_region_reach",
+          [](const Simulation& s) { return s.controller().forceAdaptation().workRegionReach(); },
+          "m: the reach of the surface around the contact phases' references (geometry/normal_reach.hpp): the belt "
+          "zone's inner offset stays regular there down to it (0 with the force loop off)")
+      .def_property_readonly(
+          "force_max_depth", [](const Simulation& s) { return s.controller().forceAdaptation().maxDepth(); },
+          "m: the belt zone's bound on the adapted depth in the work region, depth_margin * reach - delta")
+      .def_property_readonly(
+          "force_whole_surface_max_depth",
+          [](const Simulation& s) { return s.controller().forceAdaptation().wholeSurfaceMaxDepth(); },
+          "m: the bound outside the work region, depth_margin * min(rho_m, the solid's half thickness) - delta")
       .def_property_readonly("stopped", &Simulation::stopped)
       .def_property_readonly("stop_reason", &Simulation::stopReason)
       .def_property_readonly("time", &Simulation::time, "s")

@@ -7,7 +7,7 @@ supervisors reported (force-monitor events, velocity-limit events, the stop reas
 
     python -m surfctl.robustness --out results/robustness      # every case, table + figures
     python -m surfctl.robustness --case stiffness_x5           # one case
-    python -m surfctl.robustness --surfaces --out results/force  # the force loop on four surfaces
+    python -m surfctl.robustness --surfaces --out results/force  # the force loop on five surfaces
 
 Every case runs twice, with the paper's fixed depth and with the outer force loop
 (``controller.force_adaptation``, docs/force.md); the table and the figure show both.
@@ -80,24 +80,58 @@ def _with_surface(scenario: Scenario, **fields) -> Scenario:
     return dataclasses.replace(scenario, surface=dataclasses.replace(scenario.surface, **fields))
 
 
+def _path_at_target(s: Scenario, radii=None) -> Scenario:
+    """The paper's loop is placed in the ellipsoid's (s1, s2); elsewhere the same ellipse starts
+    at the target, as its +s1 vertex (with `radii`, in the surface's own units)."""
+    path = dataclasses.replace(s.task.path, start_at_target=True, start_angle=0.0,
+                               **({"radii_s1s2": radii} if radii else {}))
+    return dataclasses.replace(s, task=dataclasses.replace(s.task, path=path))
+
+
+def with_tool(scenario: Scenario, length: float) -> Scenario:
+    """The scenario with the tool's tip centre `length` m beyond the flange (robot.tool_offset)."""
+    return dataclasses.replace(scenario, robot=dataclasses.replace(scenario.robot, tool_offset=(0.0, 0.0, length)))
+
+
 #: The surfaces of the force loop's acceptance, each made from the paper scenario: the
 #: paper's ellipsoid; a sphere and a cylinder wall (axis z) of radius 0.3 m placed so that the
 #: paper's target is 2-3 cm off them (it is projected onto the surface), without the paper's
 #: regions (they are placed for the ellipsoid), the tool well inside the cylinder's length;
-#: and the ellipsoid with K_e = 500 N/m, F_d = 5 N (eps_d = 1 cm).
+#: the ellipsoid with K_e = 500 N/m, F_d = 5 N (eps_d = 1 cm); and a plane wall facing the
+#: robot 6 cm before the target (normal world -y), 0.8 x 0.7 m, its slab 0.3 m thick (the belt
+#: zone's depth delta + eps_d must stay below half of it), the loop an ellipse of 8 x 6 cm
+#: from the target, every point of it at least 0.26 m inside the border.
 SURFACES: Dict[str, Any] = {
     "ellipsoid": lambda s: s,
     "sphere": lambda s: dataclasses.replace(
         _with_surface(s, type="sphere", center=(0.25, 0.05, 0.05), radius=0.3), regions=()),
-    "cylinder": lambda s: dataclasses.replace(
+    "cylinder": lambda s: dataclasses.replace(_path_at_target(
         _with_surface(s, type="cylinder", position=(0.25, 0.05, 0.1), rpy=(0.0, 0.0, 0.0), radius=0.3,
-                      half_length=0.3), regions=(),
-        # the paper's loop is placed in the ellipsoid's (s1, s2); on the wall the same ellipse
-        # starts at the target, as its +s1 vertex
-        task=dataclasses.replace(s.task, path=dataclasses.replace(s.task.path, start_at_target=True,
-                                                                   start_angle=0.0))),
+                      half_length=0.3)), regions=()),
     "stiff": lambda s: dataclasses.replace(_with_surface(s, stiffness=500.0),
                                            task=dataclasses.replace(s.task, desired_force=5.0)),
+    "plane": lambda s: dataclasses.replace(_path_at_target(
+        _with_surface(s, type="plane", position=(0.1, -0.22, 0.1), rpy=(np.pi / 2, 0.0, 0.0),
+                      half_extents=(0.8, 0.35), thickness=0.3), radii=(0.08, 0.06)), regions=()),
+}
+
+#: The tool the x0.2 cases at F_d = 2 N need (docs/force.md §5): 2 N from 20 N/m is 10 cm of
+#: depth, and with the paper's 10 cm tool the body's clearance bound stops the depth at 5.3 cm
+#: (link6 2 cm off the surface); the bound moves out with the tool, so 10 cm needs a tool at
+#: least 4.7 cm longer. 15 cm: the shortest in whole centimetres that reaches 10 cm (14 cm
+#: stops short of the 5 % band). The cylinder wall is made 1 m long, upwards (its lower cap
+#: stays where it was, clear of the obstacle O2): with 0.6 m the path's upper end passes
+#: 0.12 m below the upper cap, which becomes nearer than the wall at 0.10 m depth (the work
+#: region's reach), so the belt zone allows only 6.5 cm there.
+LONG_TOOL = 0.15
+#: The cases run with the long tool: the one the 10 cm tool cannot reach.
+LONG_TOOL_CASES = ("stiffness_x0.2",)
+LONG_TOOL_SURFACES: Dict[str, Any] = {
+    "ellipsoid": lambda s: with_tool(SURFACES["ellipsoid"](s), LONG_TOOL),
+    "sphere": lambda s: with_tool(SURFACES["sphere"](s), LONG_TOOL),
+    "cylinder": lambda s: with_tool(_with_surface(SURFACES["cylinder"](s), position=(0.25, 0.05, 0.3),
+                                                  half_length=0.5), LONG_TOOL),
+    "plane": lambda s: with_tool(SURFACES["plane"](s), LONG_TOOL),
 }
 
 
@@ -145,6 +179,8 @@ def run_case(name: str, scenario: Optional[Scenario] = None, faults: Optional[Fa
         "final_eps_d": float(log.eps_d[-1]) if len(log) else None,
         "final_stiffness_estimate": float(log.stiffness_estimate[-1]) if len(log) else None,
         "final_stiffness_std_error": float(log.stiffness_std_error[-1]) if len(log) else None,
+        # m: the work region's reach the force loop's depth bound uses (0 with the loop off).
+        "force_work_region_reach": sim.core.force_work_region_reach,
         "sim_time": float(log.time[-1]) if len(log) else 0.0,
         "wall_time": wall,
     }
@@ -178,15 +214,23 @@ ADAPTIVE_HEADERS = ("adaptive: stabilize F (N)", "track F (N)", "settling (s)", 
                     "force_mismatch", "all claims")
 
 
-def markdown_table(results: List[Dict[str, Any]], adaptive: Optional[List[Dict[str, Any]]] = None) -> str:
+#: The force loop's own figures, added to the table of the surfaces' runs (--surfaces).
+FORCE_COLUMNS = ("final_eps_d", "final_stiffness_estimate", "force_work_region_reach", "force_unreachable")
+FORCE_HEADERS = ("ε_d (m)", "K̂ (N/m)", "work region's reach (m)", "force_unreachable")
+
+
+def markdown_table(results: List[Dict[str, Any]], adaptive: Optional[List[Dict[str, Any]]] = None,
+                   force_columns: bool = False) -> str:
     """The fixed-depth figures of each case, and with `adaptive` (the same cases with the force
-    loop on, in the same order) the loop's figures beside them."""
-    headers = HEADERS + (ADAPTIVE_HEADERS if adaptive else ())
+    loop on, in the same order) the loop's figures beside them (with `force_columns` also its
+    depth, estimate, reach and any force_unreachable event)."""
+    extra = FORCE_COLUMNS if adaptive and force_columns else ()
+    headers = HEADERS + (ADAPTIVE_HEADERS if adaptive else ()) + (FORCE_HEADERS if extra else ())
     lines = ["| case | " + " | ".join(headers) + " |", "|---" * (len(headers) + 1) + "|"]
     for i, r in enumerate(results):
         cells = [_cell(r[c]) for c in COLUMNS]
         if adaptive:
-            cells += [_cell(adaptive[i][c]) for c in ADAPTIVE_COLUMNS]
+            cells += [_cell(adaptive[i][c]) for c in ADAPTIVE_COLUMNS + extra]
         lines.append(f"| {r['case']} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -228,8 +272,9 @@ def run_pair(name: str, scenario: Scenario, faults: FaultSpec) -> tuple:
             run_case(name, with_force_adaptation(scenario, True), faults))
 
 
-def _write(out: Path, fixed: List[Dict[str, Any]], adaptive: List[Dict[str, Any]], desired: float) -> str:
-    table = markdown_table(fixed, adaptive)
+def _write(out: Path, fixed: List[Dict[str, Any]], adaptive: List[Dict[str, Any]], desired: float,
+           force_columns: bool = False) -> str:
+    table = markdown_table(fixed, adaptive, force_columns)
     (out / "table.md").write_text(table + "\n")
     def bare(r):
         return {k: v for k, v in r.items() if k != "log"}
@@ -248,9 +293,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = ap.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
     paper = load_scenario("paper")
-    runs = ([(f"{surface}/{name}", make(paper), CASES[name][1]) for surface, make in SURFACES.items()
-             for name in (args.case or FORCE_CASES)] if args.surfaces
-            else [(name, paper, CASES[name][1]) for name in (args.case or list(CASES))])
+    if args.surfaces:
+        names = args.case or FORCE_CASES
+        runs = [(f"{surface}/{name}", make(paper), CASES[name][1]) for surface, make in SURFACES.items()
+                for name in names]
+        runs += [(f"{surface}+tool {LONG_TOOL:g} m/{name}", make(paper), CASES[name][1])
+                 for surface, make in LONG_TOOL_SURFACES.items() for name in LONG_TOOL_CASES if name in names]
+    else:
+        runs = [(name, paper, CASES[name][1]) for name in (args.case or list(CASES))]
     fixed, adaptive = [], []
     for label, scenario, faults in runs:
         f, a = run_pair(label, scenario, faults)
@@ -258,7 +308,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         adaptive.append(a)
         print(f"{label:26s} " + "  ".join(f"{c}={_cell(f[c])}" for c in COLUMNS[3:5]) + "  adaptive: " +
               "  ".join(f"{c}={_cell(a[c])}" for c in ADAPTIVE_COLUMNS), flush=True)
-    print(_write(args.out, fixed, adaptive, paper.task.desired_force))
+    print(_write(args.out, fixed, adaptive, paper.task.desired_force, force_columns=args.surfaces))
     return 0
 
 

@@ -42,7 +42,7 @@ void requireFinitePositive(const char* field, double v) {
 
 const char* toString(DepthLimit limit) {
   switch (limit) {
-    case DepthLimit::BeltZone: return "belt zone: eps_d + delta <= depth_margin * rho_m";
+    case DepthLimit::BeltZone: return "belt zone: eps_d + delta <= depth_margin * the surface's reach where the tool is";
     case DepthLimit::BodyClearance: return "body clearance: a link other than the tool would near the surface";
   }
   return "unknown";
@@ -68,28 +68,50 @@ void ForceAdaptationParams::validate() const {
     throw std::invalid_argument("ForceAdaptationParams: body_clearance_margin = " + formatNumber(body_clearance_margin) +
                                 ", expected a finite value >= 0");
   }
+  if (!std::isfinite(work_region_allowance) || work_region_allowance < 0.0) {
+    throw std::invalid_argument("ForceAdaptationParams: work_region_allowance = " + formatNumber(work_region_allowance) +
+                                ", expected a finite value >= 0");
+  }
   if (!std::isfinite(stiffness_ratio_max) || stiffness_ratio_max < 1.0) {
     throw std::invalid_argument("ForceAdaptationParams: stiffness_ratio_max = " + formatNumber(stiffness_ratio_max) +
                                 ", expected a finite value >= 1");
   }
 }
 
-ForceAdaptation::ForceAdaptation(const ForceAdaptationParams& params, double eps_d0, double delta, double rho_m,
-                                 double period)
+ForceAdaptation::ForceAdaptation(const ForceAdaptationParams& params, double eps_d0, double delta,
+                                 double depth_bound, double period)
     : params_(params), eps_d0_(eps_d0), eps_max_(0.0), period_(period), lambda_(1.0) {
   params_.validate();
   requireFinitePositive("period", period);
   if (params_.enabled) {
     requireFinitePositive("eps_d (F_d / K_e)", eps_d0);
-    eps_max_ = params_.depth_margin * rho_m - delta;
+    if (!(depth_bound > 0.0)) requireFinitePositive("depth_bound", depth_bound);
+    eps_max_ = params_.depth_margin * depth_bound - delta;
     if (!(eps_max_ >= eps_d0)) {
-      throw std::invalid_argument("ForceAdaptation: depth_margin * rho_m - delta = " + formatNumber(eps_max_) +
+      throw std::invalid_argument("ForceAdaptation: depth_margin * depth_bound - delta = " + formatNumber(eps_max_) +
+                                  " (depth_bound = " + formatNumber(depth_bound) + ")" +
                                   " is below eps_d = " + formatNumber(eps_d0) +
                                   "; the belt zone leaves no room to adapt the depth");
     }
     lambda_ = std::exp(-period / params_.forgetting_time);
+    region_reach_ = depth_bound;
+    region_eps_max_ = eps_max_;
   }
+  delta_ = delta;
   reset();
+}
+
+void ForceAdaptation::setWorkRegionReach(double reach) {
+  if (!params_.enabled) return;
+  const double bound = params_.depth_margin * reach - delta_;
+  if (!(reach > 0.0) || !(bound >= eps_d0_)) {
+    throw std::invalid_argument("ForceAdaptation: reach = " + formatNumber(reach) + " (the work region's) gives " +
+                                "depth_margin * reach - delta = " + formatNumber(bound) + ", below eps_d = " +
+                                formatNumber(eps_d0_) + "; the belt zone leaves no room to adapt the depth there");
+  }
+  region_reach_ = reach;
+  region_eps_max_ = bound;
+  state_.depth_limit = region_eps_max_;
 }
 
 void ForceAdaptation::reset() {
@@ -106,7 +128,8 @@ void ForceAdaptation::reset() {
   state_.eps_d = eps_d0_;
   state_.stiffness = params_.stiffness;
   state_.stiffness_std_error = std::numeric_limits<double>::infinity();
-  state_.depth_limit = eps_max_;
+  state_.depth_limit = region_eps_max_;
+  in_region_ = false;
   state_.needed_depth = eps_d0_;
 }
 
@@ -177,8 +200,9 @@ const ForceAdaptationState& ForceAdaptation::update(double penetration, double n
   s.sample_used = true;
   // The bound of this period: a body that nears the surface pulls it in at once (safety
   // first; the clearance, and so the bound, changes continuously with q).
-  s.limit = body_limit_ < eps_max_ ? DepthLimit::BodyClearance : DepthLimit::BeltZone;
-  s.depth_limit = std::max(std::min(body_limit_, eps_max_), 0.0);
+  const double belt_limit = in_region_ ? region_eps_max_ : eps_max_;
+  s.limit = body_limit_ < belt_limit ? DepthLimit::BodyClearance : DepthLimit::BeltZone;
+  s.depth_limit = std::max(std::min(body_limit_, belt_limit), 0.0);
   const double F_d = params_.desired_force;
   const bool in_contact = normal_force > kContactFraction * F_d;
   if (in_contact) estimate(penetration, normal_force);

@@ -1,4 +1,5 @@
 #include "surfctl/control/surface_task_controller.hpp"
+#include "surfctl/geometry/normal_reach.hpp"
 #include "surfctl/model/format.hpp"
 #include "surfctl/reference/path_lifting.hpp"
 
@@ -99,7 +100,8 @@ SurfaceTaskController::SurfaceTaskController(std::shared_ptr<const RobotModel> m
       task_(task),
       dyn_(model_, scene, belt, params),
       modes_(belt.delta(), params.kinematic.belt_entry_fraction),
-      force_(params.force_adaptation, belt.epsD(), belt.delta(), belt.minRadiusOfCurvature(), params.period) {
+      force_(params.force_adaptation, belt.epsD(), belt.delta(),
+             std::min(belt.minRadiusOfCurvature(), belt.surface().solidHalfThickness()), params.period) {
   task_.validate(model_->dof());
   const int n = model_->dof();
   J6_.setZero(6, n);
@@ -156,7 +158,56 @@ SurfaceTaskController::SurfaceTaskController(std::shared_ptr<const RobotModel> m
                                   "lead-in onto the path is run once)");
     }
   }
+  if (force_.enabled()) {
+    // The belt zone need be regular only where the tool is while the depth adapts (docs/force.md
+    // §1): within the tracking allowance of its reference, whose region's reach bounds the depth.
+    const double reach = workRegionReach();
+    force_.setWorkRegionReach(reach);
+    belt_.setDepthBound(reach);
+    dyn_.kinematic().navigation().setBeltDepthBound(reach);
+  }
   reset(0.0);
+}
+
+double SurfaceTaskController::workRegionReach() {
+  // The contact phases' references: the stabilization target, each move's lifted route and
+  // task-space route, the tracking path and its task-space target. The tool stays within the
+  // tracking error of these while the loop runs (it runs only in contact), its contact patch
+  // within the tip radius of the tool point's foot.
+  const ForceAdaptationParams& fa = force_.params();
+  const double radius = belt_.tipRadius() + fa.work_region_allowance;
+  const auto toolPoints = [&](const JointTrajectory& path) {
+    std::vector<Eigen::Vector3d> points;
+    const Eigen::MatrixXd& q = path.positions();
+    points.reserve(static_cast<std::size_t>(q.cols()));
+    for (Eigen::Index k = 0; k < q.cols(); ++k) {
+      model_->forwardKinematics(data_, q.col(k));
+      points.push_back(model_->toolPoint(data_));
+    }
+    return points;
+  };
+  const auto routePoints = [&](const SurfacePath& route) {
+    constexpr int kRouteSamples = 1000;  // as the arc length's chords
+    std::vector<Eigen::Vector3d> points;
+    for (int k = 0; k <= kRouteSamples; ++k) {
+      const Eigen::Vector2d s = route.params(static_cast<double>(k) / kRouteSamples);
+      points.push_back(belt_.surface().point(s.x(), s.y()));
+    }
+    return points;
+  };
+  NormalReachOptions options;
+  const Surface& surface = belt_.surface();
+  model_->forwardKinematics(data_, task_.q_target);
+  options.cap = surfctl::workRegionReach(surface, {model_->toolPoint(data_)}, radius, options);
+  for (const TaskMove& m : task_.moves) {
+    if (m.path) options.cap = surfctl::workRegionReach(surface, toolPoints(*m.path), radius, options);
+    if (m.surface_path) options.cap = surfctl::workRegionReach(surface, routePoints(*m.surface_path), radius, options);
+  }
+  if (task_.path) options.cap = surfctl::workRegionReach(surface, toolPoints(*task_.path), radius, options);
+  if (task_.path && task_.surface_path) {
+    options.cap = surfctl::workRegionReach(surface, routePoints(*task_.surface_path), radius, options);
+  }
+  return options.cap;
 }
 
 void SurfaceTaskController::reset(double t0) {

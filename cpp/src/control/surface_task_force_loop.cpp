@@ -43,6 +43,8 @@ double SurfaceTaskController::bodyDepthLimit(double penetration, const Eigen::Ve
 void SurfaceTaskController::adaptForce(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Vector3d& force) {
   TaskDiagnostics& d = diag_;
   const double eps_before = belt_.epsD();
+  bool have_reference = false;  // data_ holds the kinematics at the reference q_d, `reference` its foot
+  Projection reference;
   if (d.phase == TaskPhase::Stabilize || d.phase == TaskPhase::Move || d.phase == TaskPhase::Track) {
     model_->forwardKinematics(data_, q);
     const BeltState bs = belt_.state(model_->toolPoint(data_));
@@ -50,6 +52,12 @@ void SurfaceTaskController::adaptForce(const Eigen::Ref<const Eigen::VectorXd>& 
     const bool valid = force.allFinite() && !(force.array() == 0.0).all();
     const double f = -force.dot(bs.projection.normal);  // the sensed pressing force along N
     force_.setBodyDepthLimit(bodyDepthLimit(bs.penetration, bs.projection.normal));
+    // The work region's reach holds where the tool's foot is within the allowance of its
+    // reference's (the region was sampled that far around the references' feet).
+    model_->forwardKinematics(data_, d.q_d);
+    reference = belt_.surface().project(model_->toolPoint(data_));
+    have_reference = true;
+    force_.setInWorkRegion((bs.projection.point - reference.point).norm() <= force_.params().work_region_allowance);
     const double eps = force_.update(bs.penetration, f, valid).eps_d;
     if (belt_.setEpsD(eps)) dyn_.kinematic().navigation().setBeltDepth(eps);
   }
@@ -57,9 +65,12 @@ void SurfaceTaskController::adaptForce(const Eigen::Ref<const Eigen::VectorXd>& 
   if (shift == 0.0) return;
   // The reference (q_d on g' of the told depth) moves its tool point by −shift·N, so the
   // destination of γ_B's ‖z‖² and its level term agree again.
-  model_->forwardKinematics(data_, d.q_d);
+  if (!have_reference) {
+    model_->forwardKinematics(data_, d.q_d);
+    reference = belt_.surface().project(model_->toolPoint(data_));
+  }
   const Eigen::Vector3d p_nominal = model_->toolPoint(data_);
-  const Eigen::Vector3d normal = belt_.surface().project(p_nominal).normal;
+  const Eigen::Vector3d normal = reference.normal;
   const Eigen::Vector3d p_target = p_nominal - shift * normal;
   Eigen::Matrix3d JJt;
   for (int it = 0; it < kShiftIterations; ++it) {

@@ -40,12 +40,21 @@ BeltZone::BeltZone(const Surface& surface, double delta, double eps_d, double ti
   }
   surface_ = surface.clone();
   rho_m_ = rho_m;
+  depth_bound_ = rho_m;
 }
 
 bool BeltZone::setEpsD(double eps_d) noexcept {
-  if (!(std::isfinite(eps_d) && eps_d >= 0.0 && eps_d + delta_ < rho_m_)) return false;
+  if (!(std::isfinite(eps_d) && eps_d >= 0.0 && eps_d + delta_ < depth_bound_)) return false;
   eps_d_ = eps_d;
   return true;
+}
+
+void BeltZone::setDepthBound(double bound) {
+  if (!(bound > eps_d_ + delta_)) {
+    throw std::invalid_argument("BeltZone: depth bound = " + fmt(bound) + ", expected a value above eps_d + delta = " +
+                                fmt(eps_d_ + delta_));
+  }
+  depth_bound_ = bound;
 }
 
 BeltZone::BeltZone(const BeltZone& other)
@@ -53,7 +62,8 @@ BeltZone::BeltZone(const BeltZone& other)
       delta_(other.delta_),
       eps_d_(other.eps_d_),
       tip_radius_(other.tip_radius_),
-      rho_m_(other.rho_m_) {}
+      rho_m_(other.rho_m_),
+      depth_bound_(other.depth_bound_) {}
 
 BeltZone& BeltZone::operator=(const BeltZone& other) {
   if (this != &other) {
@@ -62,6 +72,7 @@ BeltZone& BeltZone::operator=(const BeltZone& other) {
     eps_d_ = other.eps_d_;
     tip_radius_ = other.tip_radius_;
     rho_m_ = other.rho_m_;
+    depth_bound_ = other.depth_bound_;
   }
   return *this;
 }

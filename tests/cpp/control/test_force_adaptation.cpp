@@ -229,6 +229,38 @@ TEST(ForceAdaptation, StaysInsideTheBeltZoneConditionsAndTheRateBound) {
   EXPECT_GE(stiff.state().eps_d, 0.0);
 }
 
+TEST(ForceAdaptation, GrowsToTheWorkRegionsReachOnlyWhileTheToolIsInIt) {
+  // The paper's ellipsoid: ρ_m = b²/a allows 0.95 ρ_m − δ = 4.92 cm; the work region's reach
+  // (its medial axis, 0.167 m below the path) allows 12.9 cm; 2 N from 20 N/m needs 10 cm.
+  const double rho_m = 0.25 * 0.25 / 0.75, reach = 0.1673;
+  ForceAdaptationParams p = enabledParams();
+  ForceAdaptation fa(p, 0.02, kDelta, rho_m, kT);
+  fa.setWorkRegionReach(reach);
+  EXPECT_DOUBLE_EQ(fa.wholeSurfaceMaxDepth(), p.depth_margin * rho_m - kDelta);
+  EXPECT_DOUBLE_EQ(fa.maxDepth(), p.depth_margin * reach - kDelta);
+  EXPECT_DOUBLE_EQ(fa.workRegionReach(), reach);
+  LaggedContact soft{20.0, 0.0, 2.0};
+  settle(fa, soft, 2.0);  // not in the region (the landing): the whole surface's bound
+  EXPECT_DOUBLE_EQ(fa.state().eps_d, fa.wholeSurfaceMaxDepth());
+  fa.setInWorkRegion(true);
+  EXPECT_NEAR(settle(fa, soft, 5.0), 2.0, 0.01);
+  EXPECT_NEAR(fa.state().eps_d, 0.1, 5e-4);
+  EXPECT_FALSE(fa.state().unreachable);
+  // Out of the region again: the depth follows the whole surface's bound at once.
+  fa.setInWorkRegion(false);
+  fa.update(soft.depth, soft.force(), true);
+  EXPECT_DOUBLE_EQ(fa.state().eps_d, fa.wholeSurfaceMaxDepth());
+  EXPECT_EQ(fa.state().limit, DepthLimit::BeltZone);
+  // A region too thin for the told depth is refused, naming the reach.
+  ForceAdaptation thin(p, 0.02, kDelta, rho_m, kT);
+  try {
+    thin.setWorkRegionReach(0.05);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("reach = 0.05"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ForceAdaptation, DisabledDoesNothingAndBadParametersNameTheField) {
   ForceAdaptation off(ForceAdaptationParams{}, 0.02, kDelta, kRho, kT);
   EXPECT_FALSE(off.update(0.02, 10.0, true).sample_used);

@@ -10,8 +10,13 @@
 // forgetting, in centred form (the weighted means and co-moments of ε⊥, ε̇⊥ and f):
 //
 //   ε̇_d = clamp(ω_f (F_d − f) / K̂, ±max_depth_rate),   ε_d ∈ [0, ε_max],
-//   ε_max = min(depth_margin · ρ_m − δ,       (so ε_d + δ < ρ_m always holds)
+//   ε_max = min(depth_margin · r − δ,         (so ε_d + δ < r always holds)
 //               the body's limit)             (setBodyDepthLimit: no link but the tool enters the surface)
+//
+// r is the depth the belt zone's inner offset g1 stays regular within where the tool is: the
+// reach of the work region (geometry/normal_reach.hpp; setWorkRegionReach, SurfaceTaskController
+// computes it from the target and the paths) while the tool is within the region
+// (setInWorkRegion), else the whole surface's bound (ρ_m, and the solid's half thickness).
 //
 // K̂ is trusted only when the data determine it: its standard error σ_res sqrt((C⁻¹)₁₁)
 // (C the co-moment matrix of (ε⊥, ε̇⊥), the information; σ_res the fit's residual, floored
@@ -44,11 +49,15 @@ struct ForceAdaptationParams {
   double stiffness = 0.0;        ///< K_e the controller was told, N/m (> 0 when enabled): K̂'s start
   double bandwidth = 2.5;        ///< ω_f, rad/s: the force loop's pole
   double max_depth_rate = 0.05;  ///< bound on |dε_d/dt|, m/s
-  double depth_margin = 0.95;    ///< ε_d + δ ≤ depth_margin · ρ_m, in (0, 1)
+  double depth_margin = 0.95;    ///< ε_d + δ ≤ depth_margin · the depth bound (ρ_m or the work region's reach), in (0, 1)
   double forgetting_time = 2.0;  ///< s: the fit's forgetting factor λ = exp(−T / forgetting_time)
   double outlier_gate = 1.0;     ///< N: a jump larger than this from the last accepted sample is an outlier
   int outlier_periods = 8;       ///< periods an outlier must persist to be taken as real
   double stiffness_ratio_max = 20.0;  ///< K̂ used for the gain is kept in [K_e / r, r K_e]
+  /// m: how far from its reference the tool may stray while the depth adapts — the
+  /// neighbourhood of the work region (with the tip radius) whose reach bounds the depth
+  /// (docs/force.md §1 has the measured tracking errors it covers).
+  double work_region_allowance = 0.01;
   /// m: the smallest clearance between the surface and any body sphere (every link but the
   /// tool's) that the depth may leave (the same 2 cm path lifting keeps along the reference).
   double body_clearance_margin = 0.02;
@@ -56,7 +65,7 @@ struct ForceAdaptationParams {
   void validate() const;
 };
 
-/// Which bound the depth may not pass: the belt zone's (ε_d + δ ≤ depth_margin · ρ_m) or
+/// Which bound the depth may not pass: the belt zone's (ε_d + δ ≤ depth_margin · the depth bound) or
 /// the body's (the clearance of the links to the surface).
 enum class DepthLimit { BeltZone, BodyClearance };
 const char* toString(DepthLimit limit);
@@ -87,15 +96,25 @@ struct ForceAdaptationState {
 
 class ForceAdaptation {
  public:
-  /// `eps_d0` = F_d / K_e the task starts from, `delta` and `rho_m` of the belt zone,
-  /// `period` the control period T.
-  ForceAdaptation(const ForceAdaptationParams& params, double eps_d0, double delta, double rho_m, double period);
+  /// `eps_d0` = F_d / K_e the task starts from, `delta` of the belt zone, `depth_bound` the
+  /// depth its inner offset stays regular within over the whole surface (ρ_m, or a solid's
+  /// half thickness if smaller), `period` the control period T.
+  ForceAdaptation(const ForceAdaptationParams& params, double eps_d0, double delta, double depth_bound,
+                  double period);
 
   /// Back to ε_d0 and the told K_e.
   void reset();
   /// The deepest ε_d the body allows this period (m; +inf: no limit), from the smallest
   /// body-to-surface clearance (SurfaceTaskController computes it). Allocation-free.
   void setBodyDepthLimit(double limit) noexcept { body_limit_ = limit; }
+  /// Set-up: the reach of the work region (the surface around every point the contact phases'
+  /// references visit); while the tool is in it the depth may grow to depth_margin · reach − δ.
+  /// Throws std::invalid_argument naming "reach" if that is below eps_d0 (or reach is not > 0).
+  void setWorkRegionReach(double reach);
+  /// Whether the tool is in the work region this period (its foot within
+  /// params().work_region_allowance of its reference's); outside it the whole surface's bound
+  /// holds, and ε_d follows it at once. Allocation-free.
+  void setInWorkRegion(bool in_region) noexcept { in_region_ = in_region; }
   /// One control period of a contact phase: `penetration` ε⊥ by the controller's surface
   /// (m, may be < 0 outside it), `normal_force` the sensed f, `sensor_valid` false for a
   /// reading that is exactly zero. Allocation-free, no throw.
@@ -106,8 +125,13 @@ class ForceAdaptation {
   const ForceAdaptationState& state() const { return state_; }
   const ForceAdaptationParams& params() const { return params_; }
   bool enabled() const { return params_.enabled; }
-  /// The belt zone's bound depth_margin · ρ_m − δ.
-  double maxDepth() const { return eps_max_; }
+  /// The belt zone's bound on ε_d in the work region, depth_margin · reach − δ (the whole
+  /// surface's bound wholeSurfaceMaxDepth() until setWorkRegionReach).
+  double maxDepth() const { return region_eps_max_; }
+  /// depth_margin · depth_bound − δ: the bound outside the work region.
+  double wholeSurfaceMaxDepth() const { return eps_max_; }
+  /// The work region's reach (setWorkRegionReach; the whole surface's depth_bound before, 0 when disabled).
+  double workRegionReach() const { return region_reach_; }
   double nominalDepth() const { return eps_d0_; }
 
  private:
@@ -116,6 +140,8 @@ class ForceAdaptation {
 
   ForceAdaptationParams params_;
   double eps_d0_, eps_max_, period_, lambda_;
+  double delta_ = 0.0, region_eps_max_ = 0.0, region_reach_ = 0.0;
+  bool in_region_ = false;
   double body_limit_ = 0.0;
   // The exponentially weighted window of contact samples x = (ε⊥, ε̇⊥, f): total weight,
   // means and centred co-moments Σ w (x − x̄)(x − x̄)ᵀ.

@@ -128,6 +128,9 @@ class SurfaceTaskController {
   // The deepest ε_d the body's clearance to the surface allows (ForceAdaptation::setBodyDepthLimit);
   // reads the kinematics at the measured q that adaptForce has just put in data_.
   double bodyDepthLimit(double penetration, const Eigen::Vector3d& normal);
+  // Set-up: the reach (geometry/normal_reach.hpp) of the surface around every point the contact
+  // phases' references visit, within the tip radius and ForceAdaptationParams::work_region_allowance.
+  double workRegionReach();
 
   std::shared_ptr<const RobotModel> model_;
   RobotData data_;  // for the tip's belt level

@@ -77,9 +77,15 @@ class BeltZone {
   /// ρ_m of the surface (the bound of the validity checks).
   double minRadiusOfCurvature() const { return rho_m_; }
   /// Move the zone to a new desired depth (the outer force loop, control/force_adaptation.hpp).
-  /// Returns false and changes nothing unless eps_d is finite, ≥ 0 and eps_d + δ < ρ_m.
+  /// Returns false and changes nothing unless eps_d is finite, ≥ 0 and eps_d + δ < depthBound().
   /// Allocation-free, no throw.
   bool setEpsD(double eps_d) noexcept;
+  /// The bound eps_d + δ must stay below when the depth moves: ρ_m (the whole surface's), or
+  /// the reach of the work region (geometry/normal_reach.hpp) where the tool can be while
+  /// the depth adapts (docs/force.md §1). Throws std::invalid_argument unless bound is > 0 and
+  /// above the present eps_d + δ.
+  void setDepthBound(double bound);
+  double depthBound() const { return depth_bound_; }
 
   /// h(p) and ∇h(p) for the tip centre p. Throw std::invalid_argument naming "p" if p is
   /// not finite.
@@ -116,7 +122,7 @@ class BeltZone {
 
  private:
   std::unique_ptr<Surface> surface_;
-  double delta_, eps_d_, tip_radius_, rho_m_ = 0.0;
+  double delta_, eps_d_, tip_radius_, rho_m_ = 0.0, depth_bound_ = 0.0;
 };
 
 }  // namespace surfctl

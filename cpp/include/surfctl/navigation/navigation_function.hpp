@@ -119,6 +119,10 @@ class NavigationFunction {
   const std::optional<BeltZone>& belt() const { return belt_; }
   /// BeltZone::setEpsD on this function's belt (false without one). Allocation-free.
   bool setBeltDepth(double eps_d) noexcept { return belt_ && belt_->setEpsD(eps_d); }
+  /// BeltZone::setDepthBound on this function's belt (nothing without one; set-up only).
+  void setBeltDepthBound(double bound) {
+    if (belt_) belt_->setDepthBound(bound);
+  }
   int dof() const { return model_->dof(); }
   /// The squashed obstacle factor s_d(c_k) of clearance pair k at the last evaluation.
   double obstacleFactor(int k) const { return obstacle_factor_[k]; }
