@@ -147,3 +147,20 @@ def test_the_loop_needs_the_dynamic_controller(paper_dict):
     data["controller"].update(force_adaptation=True)
     assert scenario_from_dict(data, source="test.toml").controller.force_adaptation is True
     assert PAPER.controller.force_adaptation is False
+
+
+def test_the_set_up_still_holds_the_told_depth_to_the_papers_conditions(paper_dict):
+    # Only the adaptation's growth uses the work region's reach: the told eps_d = F_d / K_e and
+    # delta must still meet 2 delta < rho_m and eps_d + delta < rho_m, loop on or off.
+    from surfctl.simulation import Simulation
+    for adaptive in (False, True):
+        data = copy.deepcopy(paper_dict)
+        data["controller"]["force_adaptation"] = adaptive
+        data["task"]["delta"] = 0.05  # 2 delta = 0.1 m > rho_m = 0.0833 m
+        with pytest.raises(ScenarioError) as info:
+            Simulation(scenario_from_dict(data, source="test.toml"))
+        assert info.value.field == "task.delta"
+        assert "rho_m = 0.0833" in str(info.value)
+        data["task"].update(delta=0.03, desired_force=6.0)  # eps_d 6 cm: eps_d + delta = 0.09 m > rho_m
+        with pytest.raises(ScenarioError, match="eps_d \\+ delta"):
+            Simulation(scenario_from_dict(data, source="test.toml"))

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "bspline_fixture.hpp"
+#include "surfctl/geometry/bspline_surface.hpp"
 #include "surfctl/geometry/cylinder.hpp"
 #include "surfctl/geometry/ellipsoid.hpp"
 #include "surfctl/geometry/normal_reach.hpp"
@@ -150,6 +152,21 @@ TEST(NormalReach, SphereCylinderAndPlaneMatchTheirClosedForms) {
   // Half the slab (its far face comes nearer beyond), or the inset to the border (the side).
   EXPECT_NEAR(normalReach(plane, pose * Vector3d(0.1, 0.0, 0.0)), 0.06, 2e-5);
   EXPECT_NEAR(normalReach(plane, pose * Vector3d(0.46, 0.0, 0.0)), 0.04, 2e-5);
+}
+
+TEST(NormalReach, BSplinePatchReachesHalfItsSlab) {
+  // The curved panel (radii of curvature above 0.2 m) on a 0.2 m slab: the back face is the
+  // offset at the thickness, so away from the sides it becomes as near as the patch at half of
+  // it, before any focal point; near a side, the side face does first.
+  const BSplineSurface panel(test::curvedPanelGrid(), 3, false, 0.2);
+  ASSERT_GT(panel.minRadiusOfCurvature(), 0.2);
+  for (const auto& [s1, s2] : std::vector<std::pair<double, double>>{{0.5, 0.5}, {0.3, 0.6}, {0.7, 0.35}}) {
+    EXPECT_NEAR(normalReach(panel, panel.point(s1, s2)), 0.1, 2e-5) << s1 << ", " << s2;
+  }
+  EXPECT_NEAR(workRegionReach(panel, {panel.point(0.5, 0.5), panel.point(0.6, 0.5)}, 0.02), 0.1, 2e-5);
+  const double near_side = normalReach(panel, panel.point(0.02, 0.5));
+  EXPECT_LT(near_side, 0.05);
+  EXPECT_NEAR(near_side, panel.borderInsets(panel.point(0.02, 0.5)).smallest(), 2e-3);
 }
 
 // The ellipsoid's work-region oracle: the smallest analytic reach over a grid of the surface
