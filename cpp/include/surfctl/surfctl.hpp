@@ -20,6 +20,7 @@
 #include "surfctl/geometry/ellipsoid_obstacle.hpp"
 #include "surfctl/geometry/mesh_path.hpp"
 #include "surfctl/geometry/mesh_sphere_covering.hpp"
+#include "surfctl/geometry/normal_reach.hpp"
 #include "surfctl/geometry/plane.hpp"
 #include "surfctl/geometry/scene.hpp"
 #include "surfctl/geometry/sphere.hpp"
