@@ -50,7 +50,9 @@ UNREACHABLE = {"ellipsoid": 0.0526, "sphere": 0.0526, "cylinder": 0.0526, "plane
 #: sheet in its x-z plane, 0.167 m below the path's nearest point, vs rho_m = 0.0833 m), the
 #: sphere's centre (R), the cylinder's upper cap (0.12 m above the path, less the region's
 #: 1.5 cm), the plane's slab (half of 0.3 m).
-REACH = {"ellipsoid": 0.1673, "sphere": 0.3000, "cylinder": 0.1002, "stiff": 0.1674, "plane": 0.1500}
+REACH = {"ellipsoid": 0.1673, "sphere": 0.3000, "cylinder": 0.1001, "stiff": 0.1673, "plane": 0.1500}
+#: The same with the 15 cm tool; the 1 m cylinder's lower cap is 0.18 m below the path.
+REACH_LONG_TOOL = {"ellipsoid": 0.1673, "sphere": 0.3000, "cylinder": 0.1601, "plane": 0.1500}
 #: The surface's true stiffness in the stiffness cases, N/m: what K-hat must find (within 5 %).
 TRUE_STIFFNESS = {"stiffness_x5": 5.0, "stiffness_x0.2": 0.2}
 
@@ -63,7 +65,7 @@ def test_the_force_loop_brings_the_force_to_fd(surface, case):
     F_d = scenario.task.desired_force
     assert r["finished"] and not r["stopped"], r["stop_reason"]
     assert r["collisions"] == 0
-    assert r["force_work_region_reach"] == pytest.approx(REACH[surface], abs=2e-4)
+    assert r["force_work_region_reach"] == pytest.approx(REACH[surface], abs=1e-4)
     if case in TRUE_STIFFNESS:
         K = TRUE_STIFFNESS[case] * scenario.surface.stiffness
         assert r["final_stiffness_estimate"] == pytest.approx(K, rel=0.05)
@@ -99,6 +101,7 @@ def test_with_a_long_enough_tool_the_soft_surface_reaches_fd(surface):
     assert r["collisions"] == 0
     assert r["force_unreachable"] is None
     assert r["passed"], r["failed_claims"]
+    assert r["force_work_region_reach"] == pytest.approx(REACH_LONG_TOOL[surface], abs=1e-4)
     assert r["final_eps_d"] == pytest.approx(0.1, abs=2e-4)
     assert r["final_stiffness_estimate"] == pytest.approx(20.0, rel=0.05)
     assert r["min_clearance"] >= 0.0195  # the 2 cm margin, first order (measured 19.7-22 mm)
