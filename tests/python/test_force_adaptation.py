@@ -167,3 +167,16 @@ def test_the_set_up_still_holds_the_told_depth_to_the_papers_conditions(paper_di
         data["task"].update(delta=0.03, desired_force=6.0)  # eps_d 6 cm: eps_d + delta = 0.09 m > rho_m
         with pytest.raises(ScenarioError, match="eps_d \\+ delta"):
             Simulation(scenario_from_dict(data, source="test.toml"))
+
+
+def test_a_plane_slab_too_thin_for_the_adaptation_is_refused():
+    # The slab is part of the depth bound: a 0.1 m slab leaves 0.95 * 0.05 - delta = 1.75 cm,
+    # below the told eps_d = 2 cm. The belt zone itself (delta + eps_d - r_tip = 4.5 cm < 5 cm)
+    # and the run with the loop off are fine.
+    from surfctl.robustness import _with_surface
+    from surfctl.simulation import Simulation
+    thin = _with_surface(SURFACES["plane"](PAPER), thickness=0.1)
+    assert Simulation(with_force_adaptation(thin, False)).core.force_work_region_reach == 0.0
+    with pytest.raises(ScenarioError, match=r"depth_margin \* depth_bound - delta = 0.0175 \(depth_bound = 0.05\) "
+                                            r"is below eps_d = 0.02"):
+        Simulation(with_force_adaptation(thin, True))
