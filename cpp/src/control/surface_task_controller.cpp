@@ -197,8 +197,7 @@ double SurfaceTaskController::workRegionReach() {
   };
   NormalReachOptions options;
   const Surface& surface = belt_.surface();
-  model_->forwardKinematics(data_, task_.q_target);
-  options.cap = surfctl::workRegionReach(surface, {model_->toolPoint(data_)}, radius, options);
+  options.cap = surfctl::workRegionReach(surface, {x_target_}, radius, options);  // x_target_: set above
   for (const TaskMove& m : task_.moves) {
     if (m.path) options.cap = surfctl::workRegionReach(surface, toolPoints(*m.path), radius, options);
     if (m.surface_path) options.cap = surfctl::workRegionReach(surface, routePoints(*m.surface_path), radius, options);
