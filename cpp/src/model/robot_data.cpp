@@ -8,15 +8,14 @@ RobotData::Impl::Impl(const RobotModel::Impl& m) : model(&m), revision(m.revisio
   const unsigned n = static_cast<unsigned>(m.dof());
   q_kdl.resize(n);
   qd_kdl.resize(n);
-  qdd_kdl.resize(n);
   tau_kdl.resize(n);
   M_kdl.resize(n);
-  no_wrenches.assign(m.desc.chain.getNrOfSegments(), KDL::Wrench::Zero());
   link_pose.assign(m.desc.links.size(), Eigen::Isometry3d::Identity());
   axis_world.assign(m.desc.joints.size(), Eigen::Vector3d::UnitZ());
   origin_world.assign(m.desc.joints.size(), Eigen::Vector3d::Zero());
   dynamics_pose.assign(m.desc.links.size(), Eigen::Isometry3d::Identity());
   crba = detail::CompositeRigidBodyWorkspace(m.desc.joints.size());
+  rnea = detail::NewtonEulerWorkspace(m.desc.joints.size());
   buildSolvers();
 }
 
@@ -28,12 +27,11 @@ RobotData::Impl::Impl(const Impl& o)
       origin_world(o.origin_world),
       dynamics_pose(o.dynamics_pose),
       crba(o.crba),
+      rnea(o.rnea),
       q_kdl(o.q_kdl),
       qd_kdl(o.qd_kdl),
-      qdd_kdl(o.qdd_kdl),
       tau_kdl(o.tau_kdl),
-      M_kdl(o.M_kdl),
-      no_wrenches(o.no_wrenches) {
+      M_kdl(o.M_kdl) {
   buildSolvers();  // the solvers are not copyable; new ones on the same chain
 }
 
@@ -42,7 +40,6 @@ void RobotData::Impl::buildSolvers() {
   const Eigen::Vector3d g_base = model->world_T_base.linear().transpose() * model->gravity_world;
   const KDL::Vector g(g_base.x(), g_base.y(), g_base.z());
   dyn_param = std::make_unique<KDL::ChainDynParam>(model->desc.chain, g);
-  rne = std::make_unique<KDL::ChainIdSolver_RNE>(model->desc.chain, g);
 }
 
 RobotData::RobotData(const RobotModel& model) : impl_(std::make_unique<Impl>(*model.impl_)) {}

@@ -437,11 +437,11 @@ void RobotModel::inverseDynamics(RobotData& data, const Eigen::Ref<const Eigen::
   assert(data.isFor(*this));
   requireDynamics(*impl_);
   RobotData::Impl& d = *data.impl_;
-  d.q_kdl.data = q;
-  d.qd_kdl.data = qd;
-  d.qdd_kdl.data = qdd;
-  checkKdl(d.rne->CartToJnt(d.q_kdl, d.qd_kdl, d.qdd_kdl, d.no_wrenches, d.tau_kdl), "CartToJnt");
-  tau = d.tau_kdl.data;
+  // In the base frame, as for M: τ does not depend on where the base is placed once gravity
+  // is seen in the base's axes.
+  impl_->placeLinks(Eigen::Isometry3d::Identity(), q, d.dynamics_pose);
+  const Eigen::Vector3d g_base = impl_->world_T_base.linear().transpose() * impl_->gravity_world;
+  detail::recursiveNewtonEuler(impl_->desc, d.dynamics_pose, qd, qdd, g_base, d.rnea, tau);
 }
 
 }  // namespace surfctl

@@ -4,7 +4,6 @@
 
 #include <cstdint>
 #include <kdl/chaindynparam.hpp>
-#include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/jntarray.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
 #include <memory>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "model/composite_rigid_body.hpp"
+#include "model/recursive_newton_euler.hpp"
 #include "model/urdf_chain.hpp"
 #include "surfctl/model/robot_data.hpp"
 #include "surfctl/model/robot_model.hpp"
@@ -50,17 +50,17 @@ struct RobotData::Impl {
   std::vector<Eigen::Isometry3d> link_pose;
   std::vector<Eigen::Vector3d> axis_world, origin_world;
 
-  // The mass matrix's own link poses (massMatrix leaves the kinematics above alone) and the
-  // composite-rigid-body algorithm's storage.
+  // The dynamics' own link poses (massMatrix and inverseDynamics leave the kinematics above
+  // alone) and the composite-rigid-body and Newton-Euler algorithms' storage.
   std::vector<Eigen::Isometry3d> dynamics_pose;
   detail::CompositeRigidBodyWorkspace crba;
+  detail::NewtonEulerWorkspace rnea;
 
-  // KDL workspace and solvers, built for the model's gravity seen in its base frame.
-  KDL::JntArray q_kdl, qd_kdl, qdd_kdl, tau_kdl;
+  // KDL workspace and solver for C(q, q̇) q̇ and G(q), built for the model's gravity seen in
+  // its base frame.
+  KDL::JntArray q_kdl, qd_kdl, tau_kdl;
   KDL::JntSpaceInertiaMatrix M_kdl;
-  KDL::Wrenches no_wrenches;
   std::unique_ptr<KDL::ChainDynParam> dyn_param;
-  std::unique_ptr<KDL::ChainIdSolver_RNE> rne;
 
   explicit Impl(const RobotModel::Impl& m);
   Impl(const Impl& o);

@@ -19,39 +19,14 @@
 
 #include "surfctl/model/robot_data.hpp"
 #include "surfctl/model/robot_model.hpp"
+#include "model/kdl_oracle.hpp"
+#include "model/mixed_chain.hpp"
 #include "test_support.hpp"
 
 namespace surfctl {
 namespace {
 
-KDL::Frame toKdl(const Eigen::Isometry3d& T) {
-  const Eigen::Matrix3d& R = T.linear();
-  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
-                    KDL::Vector(T.translation().x(), T.translation().y(), T.translation().z()));
-}
-
-// KDL's chain for the model: segment k-1 carries link k's joint (axis in the parent frame,
-// through the joint origin), the joint origin as tip frame and the link's body inertial.
-KDL::Chain kdlChain(const RobotModel& model, bool with_carried_masses = true) {
-  KDL::Chain chain;
-  for (std::size_t k = 1; k < model.links().size(); ++k) {
-    const LinkInfo& link = model.links()[k];
-    const KDL::Frame origin = toKdl(link.parent_T_link_at_zero);
-    KDL::Joint joint(link.name + "_joint", KDL::Joint::None);
-    if (link.joint_index >= 0) {
-      const JointInfo& j = model.joints()[static_cast<std::size_t>(link.joint_index)];
-      const KDL::Vector axis = origin.M * KDL::Vector(j.axis.x(), j.axis.y(), j.axis.z());
-      joint = KDL::Joint(j.name, origin.p, axis, j.type == JointType::Prismatic ? KDL::Joint::TransAxis
-                                                                                 : KDL::Joint::RotAxis);
-    }
-    const LinkInertial& b = with_carried_masses ? link.body_inertial : link.inertial;
-    const Eigen::Matrix3d& I = b.inertia;
-    const KDL::RigidBodyInertia inertia(b.mass, KDL::Vector(b.com.x(), b.com.y(), b.com.z()),
-                                        KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
-    chain.addSegment(KDL::Segment(link.name, joint, origin, inertia));
-  }
-  return chain;
-}
+using test::kdlChain;
 
 Eigen::MatrixXd kdlMassMatrix(const KDL::Chain& chain, const Eigen::VectorXd& q) {
   KDL::ChainDynParam dyn(chain, KDL::Vector(0.0, 0.0, -9.81));
@@ -127,38 +102,8 @@ TEST(CompositeRigidBody, DoesNotDependOnTheBasePlacement) {
   EXPECT_LT(w.link_by_link, 1e-12);  // the oracle's own Jacobians are taken 40 m from the origin
 }
 
-// Revolute, prismatic (turned axis), a fixed link with mass on the chain, revolute about a
-// skew axis, prismatic; link3 carries a payload on a branch off the chain.
-const char* kMixedUrdf = R"(<robot name="mixed">
-  <link name="base"/>
-  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><origin xyz="0.1 0 0.2"/>
-    <axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
-  <link name="l1"><inertial><origin xyz="0.05 0.02 0.1"/><mass value="3"/>
-    <inertia ixx="0.03" iyy="0.02" izz="0.01" ixy="0.001" ixz="-0.002" iyz="0.0005"/></inertial></link>
-  <joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/><origin xyz="0 0.1 0.3" rpy="0.3 -0.4 0.2"/>
-    <axis xyz="1 0 0"/><limit lower="-0.4" upper="0.4" velocity="1" effort="1"/></joint>
-  <link name="l2"><inertial><origin xyz="0.2 0 0.01" rpy="0.1 0.2 0.3"/><mass value="2"/>
-    <inertia ixx="0.004" iyy="0.05" izz="0.05" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="bracket" type="fixed"><parent link="l2"/><child link="l2b"/><origin xyz="0.4 0 0" rpy="0 0.7 0"/></joint>
-  <link name="l2b"><inertial><origin xyz="0 0.03 0.05"/><mass value="0.8"/>
-    <inertia ixx="0.002" iyy="0.003" izz="0.001" ixy="0.0002" ixz="0" iyz="0.0001"/></inertial></link>
-  <joint name="j3" type="revolute"><parent link="l2b"/><child link="l3"/><origin xyz="0 0 0.1"/>
-    <axis xyz="0 1 1"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
-  <link name="l3"><inertial><origin xyz="0 0 0.15"/><mass value="1.2"/>
-    <inertia ixx="0.01" iyy="0.01" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="mount" type="fixed"><parent link="l3"/><child link="payload"/><origin xyz="0.05 -0.1 0.2" rpy="0.5 0 1"/></joint>
-  <link name="payload"><inertial><origin xyz="0.02 0 0.03"/><mass value="1.5"/>
-    <inertia ixx="0.004" iyy="0.006" izz="0.005" ixy="0.0001" ixz="0" iyz="0"/></inertial></link>
-  <joint name="j4" type="prismatic"><parent link="l3"/><child link="l4"/><origin xyz="0 0 0.3"/>
-    <axis xyz="0 0 1"/><limit lower="0" upper="0.2" velocity="1" effort="1"/></joint>
-  <link name="l4"><inertial><origin xyz="0 0.01 0.04"/><mass value="0.5"/>
-    <inertia ixx="0.001" iyy="0.001" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <joint name="tool_joint" type="fixed"><parent link="l4"/><child link="tool"/><origin xyz="0 0 0.1"/></joint>
-  <link name="tool"/>
-</robot>)";
-
 TEST(CompositeRigidBody, PrismaticJointsFixedLinksAndACarriedPayload) {
-  const RobotModel model = RobotModel::fromUrdfString(kMixedUrdf, "base", "tool");
+  const RobotModel model = RobotModel::fromUrdfString(test::kMixedChainUrdf, "base", "tool");
   ASSERT_EQ(model.dof(), 4);
   ASSERT_EQ(model.attachedLinks().size(), 1u);
   EXPECT_NEAR(model.movingMass(), 3 + 2 + 0.8 + 1.2 + 1.5 + 0.5, 1e-12);
@@ -169,7 +114,7 @@ TEST(CompositeRigidBody, PrismaticJointsFixedLinksAndACarriedPayload) {
 
 TEST(CompositeRigidBody, TheComparisonSeesAMissingCarriedPayload) {
   // The oracle comparison can fail: KDL without the payload (each link's own inertial) differs.
-  const RobotModel model = RobotModel::fromUrdfString(kMixedUrdf, "base", "tool");
+  const RobotModel model = RobotModel::fromUrdfString(test::kMixedChainUrdf, "base", "tool");
   RobotData data(model);
   Eigen::MatrixXd M(4, 4);
   const Eigen::VectorXd q = (Eigen::VectorXd(4) << 0.4, 0.1, -0.7, 0.05).finished();

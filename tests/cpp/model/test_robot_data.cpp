@@ -111,9 +111,10 @@ TEST(RobotData, ResultsMatchTheSingleObjectModel) {
   EXPECT_NEAR(r.M(1, 3), 0x1.397f328e23d8p+0, 1e-14);
   EXPECT_DOUBLE_EQ(r.g(1), 0x1.febb05918f68fp+4);
   EXPECT_DOUBLE_EQ(r.g(3), -0x1.1dde2a04fae98p+3);
-  EXPECT_DOUBLE_EQ(r.tau(0), 0x1.4b573e00d6229p-2);
-  EXPECT_DOUBLE_EQ(r.tau(1), 0x1.0cc52302a9ac6p+5);
-  EXPECT_DOUBLE_EQ(r.tau(5), 0x1.0490c87be2ca3p-2);
+  // τ is no longer KDL's RNE but ours (model/test_recursive_newton_euler.cpp): to rounding.
+  EXPECT_NEAR(r.tau(0), 0x1.4b573e00d6229p-2, 1e-13);
+  EXPECT_NEAR(r.tau(1), 0x1.0cc52302a9ac6p+5, 1e-13);
+  EXPECT_NEAR(r.tau(5), 0x1.0490c87be2ca3p-2, 1e-13);
 }
 
 TEST(RobotData, QueriesOnSeveralDataAllocateNothing) {

@@ -244,7 +244,8 @@ class RobotModel {
                 const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> c) const;
   /// The gravity torques G(q) for the world gravity and the base placement.
   void gravityTorque(RobotData& data, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> g) const;
-  /// τ = M(q) q̈ + C(q, q̇) q̇ + G(q) by recursive Newton–Euler (KDL's RNE solver).
+  /// τ = M(q) q̈ + C(q, q̇) q̇ + G(q) by recursive Newton–Euler (our own, in the base frame;
+  /// cpp/src/model/recursive_newton_euler.hpp). C and G above are KDL's ChainDynParam.
   void inverseDynamics(RobotData& data, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd,
                        Eigen::Ref<Eigen::VectorXd> tau) const;
