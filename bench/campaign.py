@@ -119,6 +119,9 @@ def generate(seed: int, count: int, base: Optional[Dict[str, Any]] = None) -> Li
     for i in range(count):
         kind = SURFACE_TYPES[i % len(SURFACE_TYPES)]
         data = copy.deepcopy(base)
+        # Five ODE sub-steps, not paper.toml's one: the campaign checks the rates at every
+        # sub-step, which means something only when the plant resolves the period (docs/plant.md §9).
+        data.setdefault("plant", {})["substeps"] = 5
         surface, target, normal, radii = _surface(kind, rng)
         stiffness = float(math.exp(rng.uniform(*np.log(STIFFNESS_RANGE))))
         surface.update(stiffness=stiffness, damping=float(rng.uniform(0.0, 4.0)), friction=0.0)

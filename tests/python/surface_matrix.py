@@ -27,6 +27,14 @@ import math
 # column's ellipse, 5.7x on sphere-centre's — sets the pace of the whole path.
 _TIMES = {"approach_timeout": 20.0, "stabilize_duration": 2.5, "track_settle": 0.5}
 
+#: The tilted wall's target, 5 cm to world −x of the patch centre. The centre itself
+#: (TILTED_CENTRE) lies where the approach passes a spurious minimum of V: it lands or is
+#: trapped depending on millimetres of the trajectory (docs/navigation.md §5.1;
+#: tests/python/test_approach_stall.py keeps it as the trapped case). From here the approach
+#: lands at every sub-step count 1–5 (measured 2026-12-23).
+TILTED_CENTRE = [0.15, -0.22, 0.05]
+TILTED_TARGET = [0.10, -0.22, 0.05]
+
 SURFACES = {
     "ellipsoid-paper": ({"type": "ellipsoid", "center": [0.0, 0.0, 0.0], "semi_axes": [0.75, 0.25, 0.35]},
                         [0.49, -0.16, 0.13], (0.25, 0.15), (0.2, 0.1), [0.3, -0.22, 0.0]),
@@ -42,7 +50,7 @@ SURFACES = {
                    [0.1, -0.25, 0.05], (0.08, 0.06), (0.12, 0.08)),
     "plane-tilted": ({"type": "plane", "position": [0.15, -0.22, 0.05], "rpy": [math.pi / 2 + 0.3, 0.0, 0.4],
                       "half_extents": [0.3, 0.25]},
-                     [0.15, -0.22, 0.05], (0.08, 0.06), (0.12, 0.08)),
+                     TILTED_TARGET, (0.08, 0.06), (0.12, 0.08)),
     "cylinder-column": ({"type": "cylinder", "position": [0.0, 0.05, 0.0], "rpy": [0.0, 0.0, 0.0], "radius": 0.25,
                          "half_length": 0.35},
                         [0.05, -0.2, 0.05], (0.3, 0.06), (0.4, 0.1)),

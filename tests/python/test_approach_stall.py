@@ -2,8 +2,8 @@
 so, and what it found is checked to be what the event says — a local minimum of the
 navigation function V — by an independent descent on V and random probes around it.
 
-The case is the surface matrix's tilted wall (tests/python/surface_matrix.py) with 4 ODE
-sub-steps per period: its approach passes the basin of a spurious minimum of V in mode A
+The case is the surface matrix's tilted wall (tests/python/surface_matrix.py) with its target
+at the patch centre (TILTED_CENTRE) and 4 ODE sub-steps per period: its approach passes the basin of a spurious minimum of V in mode A
 (link5 about 6 cm from the wall, the tool 0.6 m from the target). With 5 sub-steps (the
 default) the trajectory passes on the other side and lands; with 4 (and 1) it is caught.
 Which side a run takes depends on millimetres of its trajectory: the minimum is the
@@ -18,11 +18,12 @@ import surfctl
 import surfctl._core as core
 from surfctl.loading import scenario_from_dict
 
-from surface_matrix import scenario_dict
+from surface_matrix import TILTED_CENTRE, scenario_dict
 
 
 def _run(paper_dict, substeps):
     d = scenario_dict(copy.deepcopy(paper_dict), "plane-tilted", "stabilize")
+    d["task"]["target"] = list(TILTED_CENTRE)  # the matrix's own target is moved off this basin
     d["plant"]["substeps"] = substeps
     scenario = scenario_from_dict(d, source=f"plane-tilted-{substeps}.toml")
     sim = surfctl.Simulation(scenario)

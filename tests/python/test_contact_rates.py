@@ -27,6 +27,9 @@ def contact_scenario(paper_dict, kind, stiffness, damping, k1):
     d["surface"].update(stiffness=stiffness, damping=damping)
     d["task"].update(stabilize_duration=1.0, path={"type": "none"})
     d.setdefault("controller", {})["k1"] = k1
+    # Five ODE sub-steps, not paper.toml's one: the transient inside a period is what is tested,
+    # and one explicit step per period would integrate exactly the held-torque model (docs/plant.md §9).
+    d["plant"]["substeps"] = 5
     return read_scenario(d, name=f"contact-{kind}-{stiffness:g}")
 
 

@@ -41,12 +41,12 @@ def test_paper_scenario_meets_every_claim(paper_run):
     # away from the stabilization target; the lead-in of docs/navigation.md §4.1).
     assert summary["track_error_initial"] == pytest.approx(0.19, abs=0.005)
     # Regression bounds near today's measured values (docs/scenario.md), so a change that
-    # makes the run worse but stays inside the paper's bounds is caught:
+    # makes the run worse but stays inside the paper's bounds is caught (2026-12-24, one ODE
+    # sub-step per period, docs/plant.md §9):
     # joint margin 0.291 rad, obstacle clearance 0.0233 m (the forearm passing O1 inside its 0.1 m
-    # influence distance), region clearance 0.134 m, contact at step 934 (943 before the target
-    # was chosen by travel time, docs/reference.md §3), stabilization 1.6e-14 m and 2.0000 N,
-    # tracking from 0.18992 m to 1.06e-5 m (second half) at 2.00002 N; max ratio 0.9801 with the
-    # midpoint torque.
+    # influence distance), region clearance 0.134 m, contact at step 933, stabilization 8.0e-14 m
+    # and 2.0000 N, tracking from 0.18992 m to 4.26e-5 m (second half; 1.06e-5 m with five
+    # sub-steps) at 2.0001 N; max ratio 0.9803 with the midpoint torque.
     assert summary["max_joint_velocity_ratio"] <= 0.99
     assert summary["min_joint_limit_margin"] >= 0.27
     assert 0.021 <= summary["min_obstacle_clearance"] < 0.1
@@ -54,7 +54,7 @@ def test_paper_scenario_meets_every_claim(paper_run):
     assert 900 <= summary["contact_step"] <= 950
     assert summary["stabilize_final_position_error"] <= 1e-9
     assert summary["stabilize_force_mean"] == pytest.approx(F_d, rel=1e-3)
-    assert summary["track_error_max_second_half"] <= 2e-5
+    assert summary["track_error_max_second_half"] <= 6e-5
     assert summary["track_error_initial"] == pytest.approx(0.18992, abs=1e-4)
     assert summary["track_force_mean"] == pytest.approx(F_d, rel=2e-3)
     print(f"realtime factor {summary['realtime_factor']:.1f}x, controller step median "

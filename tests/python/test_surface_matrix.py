@@ -12,37 +12,39 @@ from surfctl.loading import scenario_from_dict
 
 from surface_matrix import CASES, case_id, scenario_dict
 
-# Measured 2026-12-15 with the midpoint computed torque (bench/surface_matrix.py): per case
-# the max joint-rate ratio at the physics rate, the stabilization force error |mean − F_d| (N)
-# and position error (m), the tracking error (max over the second half, m). The start-point
-# torque had ellipsoid-paper-raster at 1.0027 u_max (the saturated set toggling in the
-# approach, docs/navigation.md §3 "The held torque") and sphere-centre at 0.9986. The bounds below are these with a margin; the claims'
-# own bounds (ratio ≤ 1, 5 % of F_d, 2 mm, 1 cm) are checked separately.
+# Measured 2026-12-24 (bench/surface_matrix.py) with the paper's one ODE sub-step per period
+# (docs/plant.md §9) and the midpoint computed torque: per case the max joint-rate ratio at the
+# physics rate, the stabilization force error |mean − F_d| (N) and position error (m), the
+# tracking error (max over the second half, m; 2–5× the five-sub-step values, all ≤ 6e-5 m).
+# The start-point torque had ellipsoid-paper-raster at 1.0027 u_max with five sub-steps (the
+# saturated set toggling in the approach, docs/navigation.md §3 "The held torque"). The bounds
+# below are these with a margin; the claims' own bounds (ratio ≤ 1, 5 % of F_d, 2 mm, 1 cm) are
+# checked separately.
 REGRESSION = {
-    "ellipsoid-paper-stabilize": (0.9804, 1.92e-09, 1.68e-14, None),
-    "ellipsoid-paper-ellipse": (0.9804, 1.92e-09, 1.68e-14, 3.43e-06),
-    "ellipsoid-paper-raster": (0.9857, 2.82e-07, 3.64e-14, 1.13e-05),
-    "ellipsoid-turned-stabilize": (0.9803, 5.45e-10, 5.5e-14, None),
-    "ellipsoid-turned-ellipse": (0.9803, 5.45e-10, 5.5e-14, 1.25e-06),
-    "ellipsoid-turned-raster": (0.9803, 5.45e-10, 5.5e-14, 1.29e-05),
-    "sphere-centre-stabilize": (0.9846, 7.65e-10, 8.49e-15, None),
-    "sphere-centre-ellipse": (0.9846, 7.65e-10, 8.49e-15, 2.47e-07),
-    "sphere-centre-raster": (0.9846, 7.65e-10, 8.49e-15, 2.83e-06),
-    "sphere-offset-stabilize": (0.9810, 1.13e-09, 2.05e-14, None),
-    "sphere-offset-ellipse": (0.9810, 1.13e-09, 2.05e-14, 1.04e-06),
-    "sphere-offset-raster": (0.9810, 1.13e-09, 2.05e-14, 2.17e-06),
-    "plane-wall-stabilize": (0.9849, 9.55e-06, 2.21e-14, None),
-    "plane-wall-ellipse": (0.9849, 9.55e-06, 2.21e-14, 3.87e-06),
-    "plane-wall-raster": (0.9849, 9.55e-06, 2.21e-14, 9.63e-06),
-    "plane-tilted-stabilize": (0.9866, 1.6e-09, 2.45e-14, None),
-    "plane-tilted-ellipse": (0.9866, 1.6e-09, 2.45e-14, 3.5e-06),
-    "plane-tilted-raster": (0.9866, 1.6e-09, 2.45e-14, 1.24e-05),
-    "cylinder-column-stabilize": (0.9803, 6.02e-11, 1.87e-14, None),
-    "cylinder-column-ellipse": (0.9803, 6.02e-11, 1.87e-14, 5.79e-07),
-    "cylinder-column-raster": (0.9803, 6.02e-11, 1.87e-14, 7.19e-06),
-    "cylinder-pipe-stabilize": (0.9859, 1.24e-06, 2.93e-14, None),
-    "cylinder-pipe-ellipse": (0.9859, 1.24e-06, 2.93e-14, 1.33e-06),
-    "cylinder-pipe-raster": (0.9859, 1.24e-06, 2.93e-14, 6.03e-06),
+    "ellipsoid-paper-stabilize": (0.9803, 9.6e-09, 8.01e-14, None),
+    "ellipsoid-paper-ellipse": (0.9803, 9.6e-09, 8.01e-14, 1.62e-05),
+    "ellipsoid-paper-raster": (0.9868, 6.8e-07, 1.92e-13, 5.27e-05),
+    "ellipsoid-turned-stabilize": (0.9801, 2.72e-09, 1.19e-13, None),
+    "ellipsoid-turned-ellipse": (0.9801, 2.72e-09, 1.19e-13, 4.63e-06),
+    "ellipsoid-turned-raster": (0.9801, 2.72e-09, 1.19e-13, 5.83e-05),
+    "sphere-centre-stabilize": (0.9801, 3.82e-09, 5.45e-14, None),
+    "sphere-centre-ellipse": (0.9801, 3.82e-09, 5.45e-14, 5.57e-07),
+    "sphere-centre-raster": (0.9801, 3.82e-09, 5.45e-14, 1.22e-05),
+    "sphere-offset-stabilize": (0.9804, 5.66e-09, 9.84e-14, None),
+    "sphere-offset-ellipse": (0.9804, 5.66e-09, 9.84e-14, 3.24e-06),
+    "sphere-offset-raster": (0.9804, 5.66e-09, 9.84e-14, 8.59e-06),
+    "plane-wall-stabilize": (0.9859, 9.6e-05, 2.85e-13, None),
+    "plane-wall-ellipse": (0.9859, 9.6e-05, 2.85e-13, 1.83e-05),
+    "plane-wall-raster": (0.9859, 9.6e-05, 2.85e-13, 4.46e-05),
+    "plane-tilted-stabilize": (0.9871, 8.01e-09, 1.18e-13, None),
+    "plane-tilted-ellipse": (0.9871, 8.01e-09, 1.18e-13, 1.79e-05),
+    "plane-tilted-raster": (0.9871, 8.01e-09, 1.18e-13, 5.28e-05),
+    "cylinder-column-stabilize": (0.9802, 3.01e-10, 1.02e-13, None),
+    "cylinder-column-ellipse": (0.9802, 3.01e-10, 1.02e-13, 1.58e-06),
+    "cylinder-column-raster": (0.9802, 3.01e-10, 1.02e-13, 3.13e-05),
+    "cylinder-pipe-stabilize": (0.9820, 2.21e-06, 9.63e-14, None),
+    "cylinder-pipe-ellipse": (0.9820, 2.21e-06, 9.63e-14, 4.91e-06),
+    "cylinder-pipe-raster": (0.9820, 2.21e-06, 9.63e-14, 2.87e-05),
 }
 
 
@@ -95,13 +97,17 @@ def test_every_applicable_claim_holds(runs, case):
         assert track_err is None and summary["track_error_max_second_half"] is None
 
 
-def test_the_start_point_torque_breaks_the_limit_the_midpoint_torque_keeps(paper_dict, runs, monkeypatch):
+def test_the_start_point_torque_breaks_the_limit_the_midpoint_torque_keeps(paper_dict, monkeypatch):
     """ellipsoid-paper-raster's approach (mode A, no contact): where the saturated set toggles, the
     guard lets T y span most of the rate range in one period. The torque held over that period,
     evaluated at its start, misses q̇ + T y by ~2.7 % of u_max and j1 reaches 1.0027 u_max
     (measured; the guard's change term off too, since it alone also covers this case: 0.9804);
     evaluated at the period's midpoint (the default) the run stays below 0.99
-    (docs/navigation.md §3, "The held torque"). The claim can fail: here it does, on purpose."""
+    (docs/navigation.md §3, "The held torque"). The claim can fail: here it does, on purpose.
+
+    Both runs take five ODE sub-steps per period, not the paper's one: one explicit step over the
+    period integrates exactly the held-torque model the guard assumes, so the plant cannot show
+    what the torque does inside the period (measured with one sub-step: 0.984, no excess)."""
     import surfctl.simulation as simulation_module
 
     build_params = simulation_module.build_params
@@ -112,13 +118,17 @@ def test_the_start_point_torque_breaks_the_limit_the_midpoint_torque_keeps(paper
         p.rate_guard_change_margin = 0.0
         return p
 
-    case = ("ellipsoid-paper", "raster")
-    _, midpoint = runs(case)
+    def run(name):
+        d = scenario_dict(paper_dict, "ellipsoid-paper", "raster")
+        d["plant"]["substeps"] = 5
+        scenario = scenario_from_dict(d, source=f"{name}.toml")
+        sim = surfctl.Simulation(scenario)
+        sim.run(progress=False)
+        return surfctl.summarize(sim.log, scenario)
+
+    midpoint = run("midpoint")
     monkeypatch.setattr(simulation_module, "build_params", start_point)
-    scenario = scenario_from_dict(scenario_dict(paper_dict, *case), source="start-point.toml")
-    sim = surfctl.Simulation(scenario)
-    sim.run(progress=False)
-    held = surfctl.summarize(sim.log, scenario)
+    held = run("start-point")
     assert held["max_joint_velocity_ratio"] > 1.0  # measured 1.0027
     assert not held["passed"]
     assert midpoint["max_joint_velocity_ratio"] <= 0.99  # measured 0.9857

@@ -107,7 +107,7 @@ TEST(ScenarioReader, PaperSpecValues) {
   EXPECT_FALSE(s.controller.k1 || s.controller.pi2 || s.controller.rate_guard);
   EXPECT_EQ(s.plant.type, "ode");
   EXPECT_EQ(s.plant.period, 0.0025);
-  EXPECT_EQ(s.plant.substeps, 5);
+  EXPECT_EQ(s.plant.substeps, 1);
   EXPECT_FALSE(s.plant.joint_erp);
   EXPECT_EQ(s.sensor.force_noise_std, 0.0);
   EXPECT_EQ(s.sensor.seed, 0u);
@@ -136,7 +136,7 @@ TEST(ScenarioReader, MissingFieldIsNamed) {
 TEST(ScenarioReader, WrongTypeIsNamedWithTheValue) {
   EXPECT_EQ(parseError(paperWith("stiffness = 100.0", "stiffness = \"hard\"")),
             "variant.toml: surface.stiffness: got 'hard' (a string), expected a number");
-  EXPECT_EQ(parseError(paperWith("substeps = 5", "substeps = 5.0")),
+  EXPECT_EQ(parseError(paperWith("substeps = 1 ", "substeps = 5.0")),
             "variant.toml: plant.substeps: got 5.0 (a float), expected an integer");
   EXPECT_EQ(parseError(paperWith("lead_in = 0.3", "lead_in = 0.3\nstart_at_target = 1")),
             "variant.toml: task.path.start_at_target: got 1 (an integer), expected true or false");
@@ -174,7 +174,7 @@ TEST(ScenarioReader, OutOfRangeValueIsNamedWithTheValue) {
   EXPECT_EQ(parseScenario(paperWith("time_scaling = \"rate_aware\"", "time_scaling = \"uniform\""), "v.toml")
                 .task.path.time_scaling,
             "uniform");
-  EXPECT_EQ(parseError(paperWith("substeps = 5", "substeps = 0")),
+  EXPECT_EQ(parseError(paperWith("substeps = 1 ", "substeps = 0")),
             "variant.toml: plant.substeps: got 0, expected an integer >= 1");
   EXPECT_EQ(parseError(paperWith("seed = 0", "seed = 4294967296")),
             "variant.toml: sensor.seed: got 4294967296, expected an integer in [0, 2^32)");
@@ -420,9 +420,9 @@ TEST(ScenarioBuilder, ErrorsNameTheField) {
 
 TEST(ScenarioReader, BoundsOnEveryNumber) {
   // The same keys and messages as read_scenario.py (tests/python/test_bounds.py).
-  EXPECT_EQ(parseError(paperWith("substeps = 5", "substeps = 100000000")),
+  EXPECT_EQ(parseError(paperWith("substeps = 1 ", "substeps = 100000000")),
             "variant.toml: plant.substeps: got 100000000, expected an integer in [1, 1000]");
-  EXPECT_EQ(parseError(paperWith("substeps = 5", "substeps = 5\nquick_step_iterations = 5000")),
+  EXPECT_EQ(parseError(paperWith("substeps = 1 ", "substeps = 5\nquick_step_iterations = 5000")),
             "variant.toml: plant.quick_step_iterations: got 5000, expected an integer in [1, 1000]");
   EXPECT_EQ(parseError(paperWith("period = 0.0025", "period = 1.0")),
             "variant.toml: plant.period: got 1.0, expected a number in [0.0001, 0.1]");
@@ -439,20 +439,20 @@ TEST(ScenarioReader, BoundsOnEveryNumber) {
   EXPECT_EQ(parseError(paperWith("stiffness = 100.0", "stiffness = 1e12")),
             "variant.toml: surface.stiffness: got 1000000000000.0, expected a number in (0, 1e9] N/m");
   // At the bounds, accepted.
-  EXPECT_NO_THROW(parseScenario(paperWith("substeps = 5", "substeps = 1000"), "variant.toml"));
+  EXPECT_NO_THROW(parseScenario(paperWith("substeps = 1 ", "substeps = 1000"), "variant.toml"));
   EXPECT_NO_THROW(parseScenario(paperWith("[controller]", "[controller]\nkappa = 20.0\nk1 = 1000.0"), "variant.toml"));
 }
 
 TEST(ScenarioBuilder, RefusesAContactTheSubStepCannotResolve) {
   // ω = sqrt(K_e / m_eff) against h = period / substeps (docs/plant.md): the paper's 100 N/m
-  // gives ω·h ~ 1e-3; 1e8 N/m with 5 sub-steps of 0.5 ms is far above 0.5 and refused by name.
+  // gives ω·h ≈ 0.012 with its one sub-step of 2.5 ms; 1e8 N/m is far above 0.5 and refused by name.
   ScenarioSpec s = paperScenarioSpec();
   s.surface.stiffness = 1e8;
   s.task.path.type = "none";  // the check comes before the lifting; skip it either way
   const std::string e = buildError(s);
   EXPECT_NE(e.find("surface.stiffness: got 1"), std::string::npos) << e;
   EXPECT_NE(e.find("expected omega*h <= 0.5"), std::string::npos) << e;
-  // A stiff but resolvable contact is accepted (1e5 N/m: ω·h ~ 0.1 with the paper's sub-step).
+  // A stiff but resolvable contact is accepted (1e5 N/m: ω·h ≈ 0.37 with the paper's sub-step).
   s.surface.stiffness = 1e5;
   EXPECT_NO_THROW(buildScenario(s));
 }

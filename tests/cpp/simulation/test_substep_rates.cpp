@@ -19,6 +19,9 @@ PaperScenario shortPaperRun(int log_every) {
   PaperScenario s = makePaperScenario(test::dataPath("pa10.urdf"));
   s.options.max_steps = kSteps;
   s.options.log_every = log_every;
+  // Five ODE sub-steps, not paper.toml's one: what happens inside a period is the subject, and
+  // one explicit step per period has no inside (docs/plant.md §9).
+  s.options.ode.substeps = 5;
   return s;
 }
 

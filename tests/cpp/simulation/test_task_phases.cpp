@@ -186,12 +186,13 @@ TEST(PaperRegression, DefaultRunStaysNearItsMeasuredFigures) {
   EXPECT_NEAR(f.track_force, F_d, 0.10 * F_d);
   // The paper's Fig. 6: the path starts 0.19 m from the stabilization target.
   EXPECT_NEAR(f.track_error_initial, 0.19, 5e-3);
-  // Regression bounds near the measured values (0.9801, 1.6e-14 m, 2.0000 N, 0.18992 m, 1.06e-5 m, 2.00002 N).
+  // Regression bounds near the measured values (0.9803, 8.0e-14 m, 2.0000 N, 0.1899 m, 4.26e-5 m, 2.00010 N;
+  // the paper's one ODE sub-step per period, docs/plant.md §9).
   EXPECT_NEAR(f.track_error_initial, 0.18992, 1e-4);
   EXPECT_LE(f.max_ratio, 0.99);
   EXPECT_LE(f.stabilize_error, 1e-9);
   EXPECT_NEAR(f.stabilize_force, F_d, 1e-3 * F_d);
-  EXPECT_LE(f.track_error_late, 2e-5);
+  EXPECT_LE(f.track_error_late, 6e-5);
   EXPECT_NEAR(f.track_force, F_d, 2e-3 * F_d);
 }
 

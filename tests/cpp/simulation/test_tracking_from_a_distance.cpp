@@ -22,13 +22,15 @@
 namespace surfctl {
 namespace {
 
-/// The paper's spec with short stabilization and settle (the claims do not depend on them),
-/// and the uniform (smoothstep) time scaling: these tests build their own short ellipses and
-/// time the merge by the smoothstep's u(t) (pathParameterAt); the times stated below were
-/// measured with it. The paper's own rate-aware loop is tested whole in test_paper_scenario.
+/// The paper's spec with short stabilization and settle, and the uniform (smoothstep) time
+/// scaling: these tests build their own short ellipses and time the merge by the smoothstep's
+/// u(t) (pathParameterAt); the times stated below were measured with it. The paper's own
+/// rate-aware loop is tested whole in test_paper_scenario. The stabilization claim is the force
+/// mean over the whole phase, the landing included: over 1 s the sphere's landing put it on the
+/// claim's 5 % edge at every sub-step count (docs/plant.md §9), so the phase is 2 s.
 ScenarioSpec shortSpec() {
   ScenarioSpec s = test::paperSpec();
-  s.task.stabilize_duration = 1.0;
+  s.task.stabilize_duration = 2.0;
   s.task.track_settle = 0.5;
   s.task.path.time_scaling = "uniform";
   return s;
