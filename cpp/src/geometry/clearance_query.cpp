@@ -220,8 +220,9 @@ void ClearanceQuery::evaluateNearWithMinima(const RobotModel& model, const Robot
   evaluateNear(model, data, cutoff);
   const std::size_t n_targets = scene_.obstacles.size() + 1;
   double best = minValue();
-  double best_obstacle = minValue(ClearanceKind::BodyObstacle);
-  double best_surface = minValue(ClearanceKind::BodySurface);
+  const ClearanceMinima found = minima();
+  double best_obstacle = found.body_obstacle;
+  double best_surface = found.body_surface;
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     const SphereGroup& g = groups_[gi];
     for (std::size_t t = 0; t < n_targets; ++t) {
@@ -259,6 +260,41 @@ double ClearanceQuery::minValue(ClearanceKind kind) const {
   for (int i = 0; i < size(); ++i)
     if (pairs_[static_cast<std::size_t>(i)].kind == kind) best = std::min(best, values_[i]);
   return best;
+}
+
+double ClearanceMinima::of(ClearanceKind kind) const {
+  switch (kind) {
+    case ClearanceKind::BodyObstacle:
+      return body_obstacle;
+    case ClearanceKind::BodySurface:
+      return body_surface;
+    case ClearanceKind::TipRegion:
+      return tip_region;
+    case ClearanceKind::TipObstacle:
+      return tip_obstacle;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+ClearanceMinima ClearanceQuery::minima() const {
+  ClearanceMinima m;
+  for (int i = 0; i < size(); ++i) {
+    double& best = [&]() -> double& {
+      switch (pairs_[static_cast<std::size_t>(i)].kind) {
+        case ClearanceKind::BodyObstacle:
+          return m.body_obstacle;
+        case ClearanceKind::BodySurface:
+          return m.body_surface;
+        case ClearanceKind::TipRegion:
+          return m.tip_region;
+        case ClearanceKind::TipObstacle:
+          break;
+      }
+      return m.tip_obstacle;
+    }();
+    best = std::min(best, values_[i]);
+  }
+  return m;
 }
 
 std::string ClearanceQuery::describe(int i) const {

@@ -62,10 +62,10 @@ void Simulation::logRow(const Period& p) {
     log_.V[k] = nav.V;
     log_.min_clearance[k] = p.min_clearance;
     log_.min_clearance_pair[k] = p.min_clearance_pair;
-    log_.min_obstacle_clearance[k] =
-        std::min(p.clearances->minValue(ClearanceKind::BodyObstacle), p.clearances->minValue(ClearanceKind::TipObstacle));
-    log_.min_region_clearance[k] = p.clearances->minValue(ClearanceKind::TipRegion);
-    log_.min_surface_clearance[k] = p.clearances->minValue(ClearanceKind::BodySurface);
+    const ClearanceMinima minima = p.clearances->minima();
+    log_.min_obstacle_clearance[k] = std::min(minima.body_obstacle, minima.tip_obstacle);
+    log_.min_region_clearance[k] = minima.tip_region;
+    log_.min_surface_clearance[k] = minima.body_surface;
     double margin = std::numeric_limits<double>::infinity(), ratio = 0.0;
     for (int i = 0; i < n; ++i) {
       margin = std::min(margin, std::min(q_true_[i] - model_->positionLower()[i], model_->positionUpper()[i] - q_true_[i]));

@@ -155,6 +155,7 @@ TEST(ClearanceQuery, NearWithMinimaGivesTheFullEvaluationsMinima) {
     for (ClearanceKind kind : {ClearanceKind::BodyObstacle, ClearanceKind::BodySurface, ClearanceKind::TipRegion,
                                ClearanceKind::TipObstacle}) {
       EXPECT_EQ(lazy.minValue(kind), full.minValue(kind)) << "trial " << trial;
+      EXPECT_EQ(lazy.minima().of(kind), full.minValue(kind)) << "trial " << trial;  // the one-pass minima
     }
     EXPECT_EQ(lazy.minValue(), full.minValue());
     EXPECT_EQ(lazy.argmin(), full.argmin());

@@ -25,6 +25,15 @@ namespace surfctl {
 
 enum class ClearanceKind { BodyObstacle, BodySurface, TipRegion, TipObstacle };
 
+/// The smallest clearance of each kind (+inf for a kind with no pairs), from one pass.
+struct ClearanceMinima {
+  double body_obstacle = std::numeric_limits<double>::infinity();
+  double body_surface = std::numeric_limits<double>::infinity();
+  double tip_region = std::numeric_limits<double>::infinity();
+  double tip_obstacle = std::numeric_limits<double>::infinity();
+  double of(ClearanceKind kind) const;
+};
+
 struct ClearancePair {
   ClearanceKind kind = ClearanceKind::BodyObstacle;
   int sphere = -1;  ///< body sphere index, or -1 for the tip sphere
@@ -71,6 +80,8 @@ class ClearanceQuery {
   double minValue() const;
   /// The smallest clearance among pairs of one kind (+inf when there are none).
   double minValue(ClearanceKind kind) const;
+  /// minValue(kind) of every kind in one pass over the pairs (what a log row needs).
+  ClearanceMinima minima() const;
   /// Human-readable pair name, e.g. "link4/2/0 x obstacle 0" (allocates: for logs only).
   std::string describe(int i) const;
   const Scene& scene() const { return scene_; }
