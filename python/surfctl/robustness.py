@@ -12,7 +12,7 @@ supervisors reported (force-monitor events, velocity-limit events, the stop reas
 Every case runs twice, with the paper's fixed depth and with the outer force loop
 (``controller.force_adaptation``, docs/force.md); the table and the figure show both.
 
-The times below are for the paper scenario (first contact ~2.4 s, tracking 6.4–17.5 s).
+The times below are for the paper scenario (first contact at 2.33 s, tracking 6.3–24.9 s).
 """
 from __future__ import annotations
 
