@@ -3,9 +3,10 @@ so, and what it found is checked to be what the event says — a local minimum o
 navigation function V — by an independent descent on V and random probes around it.
 
 The case is the surface matrix's tilted wall (tests/python/surface_matrix.py) with its target
-at the patch centre (TILTED_CENTRE) and 4 ODE sub-steps per period: its approach passes the basin of a spurious minimum of V in mode A
-(link5 about 6 cm from the wall, the tool 0.6 m from the target). With 5 sub-steps (the
-library's default) the trajectory passes on the other side and lands; with 4 (and 1) it is caught.
+at the patch centre (TILTED_CENTRE) and 4 ODE sub-steps per period: its approach passes the
+basin of a spurious minimum of V in mode A (link5 about 6 cm from the wall, the tool 0.6 m
+from the target). With 5 sub-steps (the library's default) the trajectory passes on the other
+side and lands; with 4 (and 1) it is caught.
 Which side a run takes depends on millimetres of its trajectory: the minimum is the
 navigation function's, not the plant's (measured 2026-12-23: 1, 4 sub-steps stall; 2, 3, 5,
 6, 10 land)."""

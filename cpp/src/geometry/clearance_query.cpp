@@ -277,23 +277,18 @@ double ClearanceMinima::of(ClearanceKind kind) const {
 }
 
 ClearanceMinima ClearanceQuery::minima() const {
-  ClearanceMinima m;
+  // Indexed by ClearanceKind's values, 0..3.
+  double best[4] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                    std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   for (int i = 0; i < size(); ++i) {
-    double& best = [&]() -> double& {
-      switch (pairs_[static_cast<std::size_t>(i)].kind) {
-        case ClearanceKind::BodyObstacle:
-          return m.body_obstacle;
-        case ClearanceKind::BodySurface:
-          return m.body_surface;
-        case ClearanceKind::TipRegion:
-          return m.tip_region;
-        case ClearanceKind::TipObstacle:
-          break;
-      }
-      return m.tip_obstacle;
-    }();
-    best = std::min(best, values_[i]);
+    double& b = best[static_cast<int>(pairs_[static_cast<std::size_t>(i)].kind)];
+    b = std::min(b, values_[i]);
   }
+  ClearanceMinima m;
+  m.body_obstacle = best[static_cast<int>(ClearanceKind::BodyObstacle)];
+  m.body_surface = best[static_cast<int>(ClearanceKind::BodySurface)];
+  m.tip_region = best[static_cast<int>(ClearanceKind::TipRegion)];
+  m.tip_obstacle = best[static_cast<int>(ClearanceKind::TipObstacle)];
   return m;
 }
 
