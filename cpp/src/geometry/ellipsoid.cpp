@@ -196,8 +196,9 @@ Eigen::Vector3d Ellipsoid::normalAt(double s1, double s2) const {
 
 bool Ellipsoid::poleAt(double, double s2) const { return std::abs(s2) >= M_PI / 2.0 - kPoleTolerance; }
 
-Projection Ellipsoid::projectPoint(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d q = rotation_.transpose() * (p - center_);
+void Ellipsoid::closestLocal(const Eigen::Vector3d& p, Eigen::Vector3d& q, Eigen::Vector3d& x_local,
+                             double& dist) const {
+  q = rotation_.transpose() * (p - center_);
 
   // Reflect into the first octant with the axes sorted; mirror back afterwards.
   // A zero coordinate maps to the positive side, which fixes the tie-breaks.
@@ -205,7 +206,6 @@ Projection Ellipsoid::projectPoint(const Eigen::Vector3d& p) const {
   for (int k = 0; k < 3; ++k) y[k] = std::abs(q[order_[k]]);
   closestOnEllipsoid(sorted_, gap_sq_, y, x);
 
-  Eigen::Vector3d x_local;
   double diff[3];
   double diff_max = 0.0;
   for (int k = 0; k < 3; ++k) {
@@ -214,14 +214,19 @@ Projection Ellipsoid::projectPoint(const Eigen::Vector3d& p) const {
     diff[k] = y[k] - x[k];
     diff_max = std::max(diff_max, std::abs(diff[k]));
   }
-  double dist = 0.0;
+  dist = 0.0;
   if (diff_max > 0.0) {
     // Scaled, so that neither 1e200 m nor 1e-200 m over- or underflows when squared.
     double sum = 0.0;
     for (int k = 0; k < 3; ++k) sum += (diff[k] / diff_max) * (diff[k] / diff_max);
     dist = diff_max * std::sqrt(sum);
   }
+}
 
+Projection Ellipsoid::projectPoint(const Eigen::Vector3d& p) const {
+  Eigen::Vector3d q, x_local;
+  double dist;
+  closestLocal(p, q, x_local, dist);
   const bool inside = q.cwiseQuotient(semi_axes_).squaredNorm() < 1.0;
   const Eigen::Vector3d scaled = x_local.cwiseQuotient(semi_axes_);  // (cos s2 cos s1, cos s2 sin s1, sin s2)
   const double rho = std::sqrt(scaled[0] * scaled[0] + scaled[1] * scaled[1]);  // ≤ 1: no overflow
@@ -233,6 +238,19 @@ Projection Ellipsoid::projectPoint(const Eigen::Vector3d& p) const {
   out.normal = rotation_ * scaled.cwiseQuotient(semi_axes_).normalized();
   out.signed_distance = inside ? -dist : dist;
   out.gradient = out.normal;
+  return out;
+}
+
+SurfaceDistance Ellipsoid::distanceAt(const Eigen::Vector3d& p) const {
+  // projectPoint() without the parameters' two atan2 (a third of its cost).
+  Eigen::Vector3d q, x_local;
+  double dist;
+  closestLocal(p, q, x_local, dist);
+  const bool inside = q.cwiseQuotient(semi_axes_).squaredNorm() < 1.0;
+  const Eigen::Vector3d scaled = x_local.cwiseQuotient(semi_axes_);
+  SurfaceDistance out;
+  out.signed_distance = inside ? -dist : dist;
+  out.gradient = rotation_ * scaled.cwiseQuotient(semi_axes_).normalized();
   return out;
 }
 

@@ -22,10 +22,10 @@ EllipsoidObstacle::EllipsoidObstacle(const Eigen::Vector3d& center, const Eigen:
 Clearance EllipsoidObstacle::clearance(const Eigen::Vector3d& p, double r) const {
   detail::requireFinite("EllipsoidObstacle", "p", p);
   detail::requireNonNegative("EllipsoidObstacle", "r", r);
-  const Projection proj = shape_.project(p);
+  const SurfaceDistance sd = shape_.distance(p);
   Clearance c;
-  c.value = proj.signed_distance - r;
-  c.gradient = proj.gradient;
+  c.value = sd.signed_distance - r;
+  c.gradient = sd.gradient;
   return c;
 }
 

@@ -152,6 +152,16 @@ Projection Surface::project(const Eigen::Vector3d& p) const {
   return projectPoint(p);
 }
 
+SurfaceDistance Surface::distance(const Eigen::Vector3d& p) const {
+  checkPoint(p);
+  return distanceAt(p);
+}
+
+SurfaceDistance Surface::distanceAt(const Eigen::Vector3d& p) const {
+  const Projection pr = projectPoint(p);
+  return {pr.signed_distance, pr.gradient};
+}
+
 BorderInsets Surface::borderInsets(const Eigen::Vector3d& p) const {
   checkPoint(p);
   return borderInsetsAt(p);

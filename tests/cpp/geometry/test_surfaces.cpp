@@ -15,6 +15,7 @@
 #include "surfctl/geometry/ellipsoid.hpp"
 #include "surfctl/geometry/plane.hpp"
 #include "surfctl/geometry/sphere.hpp"
+#include "surfctl/geometry/translated_surface.hpp"
 
 namespace surfctl {
 namespace {
@@ -172,6 +173,30 @@ TEST(Surfaces, CloneAndTypeName) {
   }
 }
 
+TEST(Surfaces, DistanceIsTheProjectionsSigmaAndGradient) {
+  // Surface::distance (the clearances' query) against project(): bit for bit, on every
+  // surface type, inside, outside, on the surface and at a translated copy.
+  const Ellipsoid e(Vector3d(0.1, 0, 0), Vector3d(0.75, 0.25, 0.35), someRotation(0.1, 0.2, 0.3));
+  const Sphere s(Vector3d::Zero(), 0.3);
+  const Plane pl(somePose(), 0.4, 0.2);
+  const Cylinder cy(somePose(), 0.3, 0.5);
+  const TranslatedSurface moved(e, Vector3d(0.2, -0.1, 0.05));
+  const std::vector<const Surface*> all = {&e, &s, &pl, &cy, &moved};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  for (const Surface* surf : all) {
+    for (int k = 0; k < 300; ++k) {
+      Vector3d p(u(rng), u(rng), u(rng));
+      if (k % 10 == 0) p = surf->project(p).point;  // on the surface
+      const Projection pr = surf->project(p);
+      const SurfaceDistance sd = surf->distance(p);
+      EXPECT_EQ(sd.signed_distance, pr.signed_distance) << surf->typeName();
+      EXPECT_EQ(sd.gradient, pr.gradient) << surf->typeName();
+    }
+  }
+  EXPECT_THROW(e.distance(Vector3d(std::nan(""), 0, 0)), std::invalid_argument);
+}
+
 TEST(Surfaces, QueriesAllocateNothing) {
   const Ellipsoid e(Vector3d(0.1, 0, 0), Vector3d(0.75, 0.25, 0.35), someRotation(0.1, 0.2, 0.3));
   const Sphere s(Vector3d::Zero(), 0.3);
@@ -184,6 +209,7 @@ TEST(Surfaces, QueriesAllocateNothing) {
     for (const Vector3d& p : {Vector3d(0.3, -0.2, 0.7), Vector3d(0.0, 0.0, 0.0), Vector3d(5.0, 1.0, -2.0)}) {
       const Projection pr = surf->project(p);
       sink += pr.signed_distance + surf->signedDistance(p) + surf->signedDistanceGradient(p).sum();
+      sink += surf->distance(p).signed_distance;
       sink += surf->point(pr.params[0], pr.params[1]).sum() + surf->normal(pr.params[0], pr.params[1]).sum();
       sink += surf->tangents(pr.params[0], pr.params[1]).d_s1.sum() + (surf->isPole(pr.params[0], pr.params[1]) ? 1 : 0);
     }

@@ -60,8 +60,12 @@ class Ellipsoid final : public Surface {
   Eigen::Vector3d normalAt(double s1, double s2) const override;
   bool poleAt(double s1, double s2) const override;
   Projection projectPoint(const Eigen::Vector3d& p) const override;
+  SurfaceDistance distanceAt(const Eigen::Vector3d& p) const override;
 
  private:
+  /// The closest point in the ellipsoid frame (x_local) to p (q in that frame), and |p − x|.
+  void closestLocal(const Eigen::Vector3d& p, Eigen::Vector3d& q, Eigen::Vector3d& x_local, double& dist) const;
+
   Eigen::Vector3d center_;
   Eigen::Vector3d semi_axes_;
   Eigen::Matrix3d rotation_;

@@ -59,6 +59,12 @@ struct Projection {
   Eigen::Vector3d gradient = Eigen::Vector3d::UnitZ();
 };
 
+/// Result of Surface::distance(p): project(p)'s signed distance and gradient only.
+struct SurfaceDistance {
+  double signed_distance = 0.0;                          ///< σ(p)
+  Eigen::Vector3d gradient = Eigen::Vector3d::UnitZ();  ///< ∇σ(p)
+};
+
 /// The border of a bounded surface as up to four insets e_i(p): how far the foot of p
 /// lies inside border edge i (< 0 beyond it). Plane: u ∓ x, v ∓ y in the patch frame;
 /// Cylinder: L ∓ z along the axis (both affine in p, ∇e_i a constant unit vector);
@@ -97,8 +103,11 @@ class Surface {
   /// Closest point, signed distance and ∇σ. Throws std::invalid_argument naming "p"
   /// when p has a NaN or infinite coordinate.
   Projection project(const Eigen::Vector3d& p) const;
-  double signedDistance(const Eigen::Vector3d& p) const { return project(p).signed_distance; }
-  Eigen::Vector3d signedDistanceGradient(const Eigen::Vector3d& p) const { return project(p).gradient; }
+  /// project(p)'s σ and ∇σ, bit for bit, without the closest point's parameters (what a
+  /// clearance needs; a surface whose parameters cost extra work skips it). Throws like project().
+  SurfaceDistance distance(const Eigen::Vector3d& p) const;
+  double signedDistance(const Eigen::Vector3d& p) const { return distance(p).signed_distance; }
+  Eigen::Vector3d signedDistanceGradient(const Eigen::Vector3d& p) const { return distance(p).gradient; }
 
   /// The paper's ρ_m: the smallest principal radius of curvature over the surface
   /// (+inf for a plane). Offsets along N by less than ρ_m stay regular (docs/design.md §2.2).
@@ -134,6 +143,7 @@ class Surface {
   virtual Eigen::Vector3d normalAt(double s1, double s2) const = 0;
   virtual bool poleAt(double s1, double s2) const;
   virtual Projection projectPoint(const Eigen::Vector3d& p) const = 0;
+  virtual SurfaceDistance distanceAt(const Eigen::Vector3d& p) const;  // default: projectPoint's
   virtual BorderInsets borderInsetsAt(const Eigen::Vector3d& p) const;  // default: no border
   virtual double distanceToBorderAt(const Eigen::Vector3d& p) const;    // default: +inf
 

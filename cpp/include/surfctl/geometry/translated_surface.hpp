@@ -33,6 +33,7 @@ class TranslatedSurface final : public Surface {
   Eigen::Vector3d normalAt(double s1, double s2) const override { return inner_->normal(s1, s2); }
   bool poleAt(double s1, double s2) const override { return inner_->isPole(s1, s2); }
   Projection projectPoint(const Eigen::Vector3d& p) const override;
+  SurfaceDistance distanceAt(const Eigen::Vector3d& p) const override { return inner_->distance(p - offset_); }
   BorderInsets borderInsetsAt(const Eigen::Vector3d& p) const override;
   double distanceToBorderAt(const Eigen::Vector3d& p) const override;
 
