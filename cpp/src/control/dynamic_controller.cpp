@@ -183,25 +183,6 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
     return d;
   }
 
-  // π1: f along the motion (evaluated first, so that the navigation function's last
-  // evaluation, which callers log, is the nominal one), (z + ε ż, t + ε) ⇒ q + ε q̇ + ½ε² q̈_d
-  // with the reference Taylor-shifted to t + ε; the central difference, and the forward one
-  // whose shifted point is invalid, also at (z − ε ż, t − ε). Only f matters at the shifted
-  // points: their clearance queries skip the body-sphere groups that are certainly out of
-  // the obstacles' reach (same f).
-  const double eps = params_.fd_step;
-  const bool central = params_.field_rate == FieldRate::Central;
-  qp_ = q + eps * qd + (0.5 * eps * eps) * qdd_d;
-  qdp_ = q_d + eps * qd_d + (0.5 * eps * eps) * qdd_d;  // q_d(t + ε)
-  qdp_d_ = qd_d + eps * qdd_d;
-  const bool ok_p = kin_.field(mode, qp_, qdp_, qdp_d_, fp_, true);
-  bool ok_m = false;
-  if (central || !ok_p) {
-    qm_ = q - eps * qd + (0.5 * eps * eps) * qdd_d;
-    qdm_ = q_d - eps * qd_d + (0.5 * eps * eps) * qdd_d;  // q_d(t − ε)
-    qdm_d_ = qd_d - eps * qdd_d;
-    ok_m = kin_.field(mode, qm_, qdm_, qdm_d_, fm_, true);
-  }
   // Nominal field, saturation and navigation values at (z, t).
   const KinematicOutput& k = kin_.compute(mode, q, q_d, qd_d);
   d.status = k.status;
@@ -217,6 +198,26 @@ const DynamicDiagnostics& DynamicController::step(NavigationMode mode, const Eig
     d.violated_index = nominal.violated_index;
     safeTorque(q, qd, tau);
     return d;
+  }
+
+  // π1: f along the motion, (z + ε ż, t + ε) ⇒ q + ε q̇ + ½ε² q̈_d with the reference
+  // Taylor-shifted to t + ε; the central difference, and the forward one whose shifted
+  // point is invalid, also at (z − ε ż, t − ε). The shifted points are ε q̇ from q: their
+  // clearances take the nominal evaluation's as the broad phase (fieldNearby), which
+  // leaves f bit for bit what a full evaluation gives, and the nominal evaluation what
+  // callers log.
+  const double eps = params_.fd_step;
+  const bool central = params_.field_rate == FieldRate::Central;
+  qp_ = q + eps * qd + (0.5 * eps * eps) * qdd_d;
+  qdp_ = q_d + eps * qd_d + (0.5 * eps * eps) * qdd_d;  // q_d(t + ε)
+  qdp_d_ = qd_d + eps * qdd_d;
+  const bool ok_p = kin_.fieldNearby(mode, qp_, qdp_, qdp_d_, fp_);
+  bool ok_m = false;
+  if (central || !ok_p) {
+    qm_ = q - eps * qd + (0.5 * eps * eps) * qdd_d;
+    qdm_ = q_d - eps * qd_d + (0.5 * eps * eps) * qdd_d;  // q_d(t − ε)
+    qdm_d_ = qd_d - eps * qdd_d;
+    ok_m = kin_.fieldNearby(mode, qm_, qdm_, qdm_d_, fm_);
   }
   grad_ = nominal.grad;
   f0_ = k.f;

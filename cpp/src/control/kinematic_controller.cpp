@@ -95,7 +95,16 @@ bool KinematicController::field(NavigationMode mode, const Eigen::Ref<const Eige
                                 const Eigen::Ref<const Eigen::VectorXd>& q_d,
                                 const Eigen::Ref<const Eigen::VectorXd>& qd_d, Eigen::Ref<Eigen::VectorXd> f,
                                 bool field_only) {
-  const NavigationEvaluation& e = nav_.evaluate(mode, q, q_d, qd_d, field_only);
+  return fieldFrom(nav_.evaluate(mode, q, q_d, qd_d, field_only), f);
+}
+
+bool KinematicController::fieldNearby(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                      const Eigen::Ref<const Eigen::VectorXd>& q_d,
+                                      const Eigen::Ref<const Eigen::VectorXd>& qd_d, Eigen::Ref<Eigen::VectorXd> f) {
+  return fieldFrom(nav_.evaluateNearby(mode, q, q_d, qd_d), f);
+}
+
+bool KinematicController::fieldFrom(const NavigationEvaluation& e, Eigen::Ref<Eigen::VectorXd> f) const {
   if (!e.valid) {
     f.setZero();
     return false;

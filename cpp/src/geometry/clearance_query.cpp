@@ -22,6 +22,7 @@ ClearanceQuery::ClearanceQuery(const RobotModel& model, const Scene& scene) : sc
   }
   for (int r = 0; r < static_cast<int>(scene_.regions.size()); ++r) pairs_.push_back({ClearanceKind::TipRegion, -1, r});
   for (int o = 0; o < n_obstacles; ++o) pairs_.push_back({ClearanceKind::TipObstacle, -1, o});
+  first_tip_pair_ = static_cast<int>(pairs_.size()) - static_cast<int>(scene_.regions.size()) - n_obstacles;
 
   values_.setZero(size());
   exact_.assign(pairs_.size(), 0);
@@ -66,7 +67,28 @@ ClearanceQuery::ClearanceQuery(const RobotModel& model, const Scene& scene) : sc
   group_far_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0);
   group_bound_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0.0);
   group_cleared_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0);
+  group_center_world_.assign(groups_.size(), Eigen::Vector3d::Zero());
+  lower_bound_.assign(pairs_.size(), -std::numeric_limits<double>::infinity());
+  near_.assign(pairs_.size(), -1);
+  around_written_.assign(pairs_.size(), -1);
   for (const BodySphere& s : scene_.body_spheres) sphere_names_.push_back(s.name.empty() ? "sphere" : s.name);
+}
+
+std::size_t ClearanceQuery::targetOf(int i) const {
+  const ClearancePair& pr = pairs_[static_cast<std::size_t>(i)];
+  return pr.kind == ClearanceKind::BodySurface ? scene_.obstacles.size() : static_cast<std::size_t>(pr.other);
+}
+
+void ClearanceQuery::leaveOut(int i) {
+  values_[i] = std::numeric_limits<double>::infinity();
+  exact_[static_cast<std::size_t>(i)] = 0;
+  zeroGradient(i);
+}
+
+void ClearanceQuery::beginPass() {
+  near_count_ = 0;
+  argmin_ = -1;
+  for (double& b : kind_best_) b = std::numeric_limits<double>::infinity();
 }
 
 void ClearanceQuery::addGradient(const RobotModel& model, const RobotData& data, int i, int link,
@@ -107,6 +129,7 @@ void ClearanceQuery::evaluatePair(const RobotModel& model, const RobotData& data
     case ClearanceKind::TipObstacle: {
       const EllipsoidObstacle& o = scene_.obstacles[static_cast<std::size_t>(pr.other)];
       const double bound = o.shape().signedDistanceLowerBound(p) - r;
+      lower_bound_[static_cast<std::size_t>(i)] = bound;
       if (bound > cutoff) {
         c.value = bound;
         refined = false;
@@ -117,13 +140,14 @@ void ClearanceQuery::evaluatePair(const RobotModel& model, const RobotData& data
     }
     case ClearanceKind::BodySurface: {
       const double bound = scene_.surface->signedDistanceLowerBound(p) - r;
+      lower_bound_[static_cast<std::size_t>(i)] = bound;
       if (bound > cutoff) {
         c.value = bound;
         refined = false;
       } else {
-        const Projection proj = scene_.surface->project(p);
-        c.value = proj.signed_distance - r;
-        c.gradient = proj.gradient;
+        const SurfaceDistance sd = scene_.surface->distance(p);
+        c.value = sd.signed_distance - r;
+        c.gradient = sd.gradient;
       }
       break;
     }
@@ -132,6 +156,9 @@ void ClearanceQuery::evaluatePair(const RobotModel& model, const RobotData& data
       break;
   }
   values_[i] = c.value;
+  double& kind_best = kind_best_[static_cast<int>(pr.kind)];
+  kind_best = std::min(kind_best, c.value);
+  if (c.value < cutoff) near_[static_cast<std::size_t>(near_count_++)] = i;  // callers visit pairs in index order
   exact_[static_cast<std::size_t>(i)] = refined ? 1 : 0;
   if (refined && c.value <= cutoff) {
     addGradient(model, data, i, link, p, c.gradient);
@@ -146,13 +173,15 @@ void ClearanceQuery::evaluatePair(const RobotModel& model, const RobotData& data
 }
 
 void ClearanceQuery::evaluate(const RobotModel& model, const RobotData& data, double cutoff) {
+  beginPass();
+  groups_current_ = false;
+  around_written_count_ = -1;
   std::fill(group_cleared_.begin(), group_cleared_.end(), 0);
   for (std::size_t s = 0; s < scene_.body_spheres.size(); ++s) {
     const BodySphere& b = scene_.body_spheres[s];
     sphere_world_[s] = model.pointPosition(data, b.link, b.center);
   }
   const Eigen::Vector3d tip = model.toolPoint(data);
-  argmin_ = -1;
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < size(); ++i) {
     const int s = pairs_[static_cast<std::size_t>(i)].sphere;
@@ -162,11 +191,13 @@ void ClearanceQuery::evaluate(const RobotModel& model, const RobotData& data, do
 
 void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data, double cutoff) {
   const std::size_t n_targets = scene_.obstacles.size() + 1;  // obstacles, then the surface
-  argmin_ = -1;
+  beginPass();
+  around_written_count_ = -1;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     const SphereGroup& g = groups_[gi];
     const Eigen::Vector3d c = model.pointPosition(data, g.link, g.center);
+    group_center_world_[gi] = c;
     // Every sphere of the group lies inside its bounding sphere, so (the lower bound being
     // 1-Lipschitz) its own bound minus its radius is ≥ the group's bound minus the group's
     // radius; the small margin absorbs the rounding of both.
@@ -177,8 +208,10 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
       bound[o] = scene_.obstacles[o].shape().signedDistanceLowerBound(c);
       far[o] = bound[o] > threshold ? 1 : 0;
     }
-    bound[n_targets - 1] = scene_.surface ? scene_.surface->signedDistanceLowerBound(c) : 0.0;
-    far[n_targets - 1] = scene_.surface && bound[n_targets - 1] > threshold ? 1 : 0;
+    // Without a surface there is no pair to reach: the target counts as left out.
+    bound[n_targets - 1] =
+        scene_.surface ? scene_.surface->signedDistanceLowerBound(c) : std::numeric_limits<double>::infinity();
+    far[n_targets - 1] = bound[n_targets - 1] > threshold ? 1 : 0;
     // A pair left out by the previous call is still +inf, inexact, with a zero gradient:
     // a group left out against every target again has nothing to write.
     char* cleared = &group_cleared_[gi * n_targets];
@@ -194,10 +227,7 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
         const std::size_t target = pr.kind == ClearanceKind::BodySurface ? n_targets - 1
                                                                           : static_cast<std::size_t>(pr.other);
         if (far[target]) {
-          if (cleared[target]) continue;
-          values_[i] = std::numeric_limits<double>::infinity();
-          exact_[static_cast<std::size_t>(i)] = 0;
-          zeroGradient(i);
+          if (!cleared[target]) leaveOut(i);
           continue;
         }
         if (!have_position) {
@@ -211,8 +241,66 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
     for (std::size_t t = 0; t < n_targets; ++t) cleared[t] = far[t];
   }
   const Eigen::Vector3d tip = model.toolPoint(data);
-  for (int i = 0; i < size(); ++i) {
-    if (pairs_[static_cast<std::size_t>(i)].sphere < 0) evaluatePair(model, data, i, tip, cutoff, best);
+  for (int i = first_tip_pair_; i < size(); ++i) evaluatePair(model, data, i, tip, cutoff, best);
+  groups_current_ = true;
+}
+
+void ClearanceQuery::evaluateAround(const RobotModel& model, const RobotData& data, double cutoff,
+                                    const ClearanceQuery& reference) {
+  if (&reference == this || !reference.groups_current_ || reference.pairs_.size() != pairs_.size() ||
+      reference.groups_.size() != groups_.size()) {
+    evaluateNear(model, data, cutoff);
+    return;
+  }
+  const std::size_t n_targets = scene_.obstacles.size() + 1;
+  beginPass();
+  groups_current_ = false;
+  std::fill(group_cleared_.begin(), group_cleared_.end(), 0);  // evaluateNear() must write every pair next
+  if (around_written_count_ < 0) {
+    for (int i = 0; i < size(); ++i) leaveOut(i);
+  } else {
+    for (int k = 0; k < around_written_count_; ++k) leaveOut(around_written_[static_cast<std::size_t>(k)]);
+  }
+  around_written_count_ = 0;
+  double best = std::numeric_limits<double>::infinity();
+  // The margin 1e-9 covers the rounding of the bounds and of the distances moved, as in
+  // evaluateNear(); every test below is evaluateNear()'s with the bound lowered by the
+  // distance moved, so a pair it leaves out would be beyond the cutoff there too.
+  for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
+    const SphereGroup& g = groups_[gi];
+    const double moved = (model.pointPosition(data, g.link, g.center) - reference.group_center_world_[gi]).norm();
+    const double threshold = cutoff + g.radius + 1e-9;
+    const char* was_far = &reference.group_far_[gi * n_targets];
+    const double* was_bound = &reference.group_bound_[gi * n_targets];
+    bool all_far = true;
+    for (std::size_t t = 0; t < n_targets; ++t) all_far = all_far && was_far[t] && was_bound[t] - moved > threshold;
+    if (all_far) continue;
+    for (int s = g.first; s < g.first + g.count; ++s) {
+      const int first = sphere_first_pair_[static_cast<std::size_t>(s)];
+      const int count = sphere_pair_count_[static_cast<std::size_t>(s)];
+      bool have_position = false;
+      double sphere_moved = 0.0;
+      for (int i = first; i < first + count; ++i) {
+        const std::size_t t = targetOf(i);
+        if (was_far[t] && was_bound[t] - moved > threshold) continue;
+        if (!have_position) {
+          const BodySphere& b = scene_.body_spheres[static_cast<std::size_t>(s)];
+          sphere_world_[static_cast<std::size_t>(s)] = model.pointPosition(data, b.link, b.center);
+          sphere_moved =
+              (sphere_world_[static_cast<std::size_t>(s)] - reference.sphere_world_[static_cast<std::size_t>(s)]).norm();
+          have_position = true;
+        }
+        // A pair of a group `reference` did not leave out has its own bound there.
+        if (!was_far[t] && reference.lower_bound_[static_cast<std::size_t>(i)] - sphere_moved > cutoff + 1e-9) continue;
+        evaluatePair(model, data, i, sphere_world_[static_cast<std::size_t>(s)], cutoff, best);
+        around_written_[static_cast<std::size_t>(around_written_count_++)] = i;
+      }
+    }
+  }
+  const Eigen::Vector3d tip = model.toolPoint(data);
+  for (int i = first_tip_pair_; i < size(); ++i) {
+    evaluatePair(model, data, i, tip, cutoff, best);
+    around_written_[static_cast<std::size_t>(around_written_count_++)] = i;
   }
 }
 
@@ -277,18 +365,13 @@ double ClearanceMinima::of(ClearanceKind kind) const {
 }
 
 ClearanceMinima ClearanceQuery::minima() const {
-  // Indexed by ClearanceKind's values, 0..3.
-  double best[4] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-                    std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  for (int i = 0; i < size(); ++i) {
-    double& b = best[static_cast<int>(pairs_[static_cast<std::size_t>(i)].kind)];
-    b = std::min(b, values_[i]);
-  }
+  // Every pair of a pass goes through evaluatePair() or is left out at +inf, so the minima
+  // of the values are those evaluatePair() kept (indexed by ClearanceKind's values, 0..3).
   ClearanceMinima m;
-  m.body_obstacle = best[static_cast<int>(ClearanceKind::BodyObstacle)];
-  m.body_surface = best[static_cast<int>(ClearanceKind::BodySurface)];
-  m.tip_region = best[static_cast<int>(ClearanceKind::TipRegion)];
-  m.tip_obstacle = best[static_cast<int>(ClearanceKind::TipObstacle)];
+  m.body_obstacle = kind_best_[static_cast<int>(ClearanceKind::BodyObstacle)];
+  m.body_surface = kind_best_[static_cast<int>(ClearanceKind::BodySurface)];
+  m.tip_region = kind_best_[static_cast<int>(ClearanceKind::TipRegion)];
+  m.tip_obstacle = kind_best_[static_cast<int>(ClearanceKind::TipObstacle)];
   return m;
 }
 

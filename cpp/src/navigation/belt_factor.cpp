@@ -7,8 +7,8 @@
 // (geometry/belt_zone.cpp has h(q) and β_B(h); docs/navigation.md §1).
 namespace surfctl {
 
-void NavigationFunction::beltFactor(NavigationMode mode, double h) {
-  NavigationEvaluation& e = eval_;
+void NavigationFunction::beltFactor(Workspace& ws, NavigationMode mode, double h) {
+  NavigationEvaluation& e = ws.eval;
   if (mode == NavigationMode::B) {
     const double bB = belt_->betaB(h);
     tmp_ = belt_->betaBDerivative(h) * grad_h_;

@@ -10,16 +10,16 @@
 // would be nearest (there ∇h jumps). Closed surfaces have no edges: no factor.
 namespace surfctl {
 
-void NavigationFunction::borderFactor(NavigationMode mode) {
+void NavigationFunction::borderFactor(Workspace& ws, NavigationMode mode) {
   if (mode != NavigationMode::B) return;
-  const Eigen::Vector3d tip = model_->toolPoint(data_);
+  const Eigen::Vector3d tip = model_->toolPoint(ws.data);
   if (!tip.allFinite()) return;  // distanceToGoal has left h = 0; the belt factor reports it
   const BorderInsets c = belt_->borderClearances(tip);
   for (int i = 0; i < c.count; ++i) {
     const auto k = static_cast<std::size_t>(i);
     double ds = 0.0;
     const double s = navigation_detail::squash(c.value[k], belt_->delta(), ds);
-    gradThroughTip(c.gradient[k] * ds, tmp_);
+    gradThroughTip(ws.data, c.gradient[k] * ds, tmp_);
     addFactor(s, tmp_, NavigationFactor::Border, i);
   }
 }

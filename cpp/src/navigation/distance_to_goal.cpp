@@ -7,16 +7,16 @@
 // (docs/navigation.md §1). ∂γ/∂t is the change through the moving destination q_d(t).
 namespace surfctl {
 
-void NavigationFunction::distanceToGoal(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
+void NavigationFunction::distanceToGoal(Workspace& ws, NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
                                         const Eigen::Ref<const Eigen::VectorXd>& q_d,
                                         const Eigen::Ref<const Eigen::VectorXd>& qd_d, double& h, double& gamma,
                                         double& dgamma_dt) {
-  NavigationEvaluation& e = eval_;
+  NavigationEvaluation& e = ws.eval;
   const bool mode_b = mode == NavigationMode::B;
   Eigen::Vector3d grad_h_p = Eigen::Vector3d::Zero();
   h = 0.0;
   if (belt_) {
-    const Eigen::Vector3d tip = model_->toolPoint(data_);
+    const Eigen::Vector3d tip = model_->toolPoint(ws.data);
     if (tip.allFinite()) {
       const BeltState bs = belt_->state(tip);
       h = bs.h;
@@ -29,7 +29,7 @@ void NavigationFunction::distanceToGoal(NavigationMode mode, const Eigen::Ref<co
   dgamma_dt = 0.0;
   if (mode_b) {
     const double delta = belt_->delta();
-    gradThroughTip(grad_h_p, grad_h_);  // ∇_q h = J_tipᵀ ∇_p h
+    gradThroughTip(ws.data, grad_h_p, grad_h_);  // ∇_q h = J_tipᵀ ∇_p h
     const double eh = h - delta;
     gamma += params_.w_h * eh * eh;
     grad_gamma_ += 2.0 * params_.w_h * eh * grad_h_;
@@ -37,11 +37,11 @@ void NavigationFunction::distanceToGoal(NavigationMode mode, const Eigen::Ref<co
   }
 }
 
-void NavigationFunction::gradThroughTip(const Eigen::Vector3d& g_p, Eigen::VectorXd& out) const {
+void NavigationFunction::gradThroughTip(const RobotData& data, const Eigen::Vector3d& g_p, Eigen::VectorXd& out) const {
   // Column by column, no Jacobian matrix needed.
-  const Eigen::Vector3d tip = model_->toolPoint(data_);
+  const Eigen::Vector3d tip = model_->toolPoint(data);
   for (int j = 0; j < model_->dof(); ++j) {
-    out[j] = g_p.dot(model_->jointAxisWorld(data_, j).cross(tip - model_->jointOriginWorld(data_, j)));
+    out[j] = g_p.dot(model_->jointAxisWorld(data, j).cross(tip - model_->jointOriginWorld(data, j)));
   }
 }
 

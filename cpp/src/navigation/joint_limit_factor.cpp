@@ -11,9 +11,9 @@ namespace surfctl {
 
 using navigation_detail::squash;
 
-void NavigationFunction::jointLimitFactor(const Eigen::Ref<const Eigen::VectorXd>& q) {
+void NavigationFunction::jointLimitFactor(Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
   const int n = model_->dof();
-  NavigationEvaluation& e = eval_;
+  NavigationEvaluation& e = ws.eval;
   {
     // Each joint's squashed margin depends on q_i alone, so ∂β_b/∂q_i = s'_i ∏_{k≠i} s_k:
     // prefix/suffix products again, never dividing by an s_k that may be 0.

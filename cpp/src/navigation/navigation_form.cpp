@@ -11,9 +11,9 @@
 // (docs/navigation.md §2). S = γ^κ + β > 0 is checked by the caller.
 namespace surfctl {
 
-void NavigationFunction::navigationValue(double gamma, double beta, double gk, double S, double dgamma_dt,
+void NavigationFunction::navigationValue(Workspace& ws, double gamma, double beta, double gk, double S, double dgamma_dt,
                                          double dbeta_dt) {
-  NavigationEvaluation& e = eval_;
+  NavigationEvaluation& e = ws.eval;
   const double kappa = params_.kappa;
   const double S_inv_k = std::pow(S, -1.0 / kappa);
   const double S_inv_k1 = S_inv_k / S;

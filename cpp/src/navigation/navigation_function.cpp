@@ -61,8 +61,8 @@ NavigationFunction::NavigationFunction(const RobotModel& model, const Scene& sce
 NavigationFunction::NavigationFunction(std::shared_ptr<const RobotModel> model, const Scene& scene,
                                        std::optional<BeltZone> belt, const NavigationParams& params)
     : model_(std::move(model)),
-      data_(requireModel(model_, "NavigationFunction")),
-      clearance_(*model_, scene),
+      main_(requireModel(model_, "NavigationFunction"), scene),
+      probe_(*model_, scene),
       belt_(std::move(belt)),
       params_(params) {
   params_.validate();
@@ -93,17 +93,17 @@ NavigationFunction::NavigationFunction(std::shared_ptr<const RobotModel> model, 
   }
   r0_sq_ = params_.workspace_margin * params_.workspace_margin * half_diag_sq;
 
-  const int max_factors = 4 + BorderInsets::kMax + clearance_.size();
+  const int max_factors = 4 + BorderInsets::kMax + main_.clearance.size();
   factor_value_.setZero(max_factors);
   factor_grad_.setZero(n, max_factors);
   factor_kind_.assign(static_cast<std::size_t>(max_factors), NavigationFactor::None);
   factor_index_.assign(static_cast<std::size_t>(max_factors), -1);
-  obstacle_factor_.setOnes(clearance_.size());
   prefix_.setZero(max_factors + 1);
   grad_beta_.setZero(n);
   grad_gamma_.setZero(n);
   tmp_.setZero(n);
-  eval_.grad.setZero(n);
+  main_.eval.grad.setZero(n);
+  probe_.eval.grad.setZero(n);
   J6_.setZero(6, n);
   Jv_.setZero(3, n);
   adjJ_.setZero(3, n);
@@ -122,32 +122,49 @@ void NavigationFunction::addFactor(double value, const Eigen::Ref<const Eigen::V
   ++n_factors_;
 }
 
+NavigationFunction::Workspace::Workspace(const RobotModel& model, const Scene& scene)
+    : data(model), clearance(model, scene) {}
+
 const NavigationEvaluation& NavigationFunction::evaluate(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
                                                          const Eigen::Ref<const Eigen::VectorXd>& q_d,
                                                          const Eigen::Ref<const Eigen::VectorXd>& qd_d,
                                                          bool field_only) {
-  NavigationEvaluation& e = eval_;
+  return evaluateIn(main_, field_only ? ClearancePass::Near : ClearancePass::WithMinima, mode, q, q_d, qd_d);
+}
+
+const NavigationEvaluation& NavigationFunction::evaluateNearby(NavigationMode mode,
+                                                               const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                               const Eigen::Ref<const Eigen::VectorXd>& q_d,
+                                                               const Eigen::Ref<const Eigen::VectorXd>& qd_d) {
+  return evaluateIn(probe_, ClearancePass::AroundLast, mode, q, q_d, qd_d);
+}
+
+const NavigationEvaluation& NavigationFunction::evaluateIn(Workspace& ws, ClearancePass pass, NavigationMode mode,
+                                                           const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                           const Eigen::Ref<const Eigen::VectorXd>& q_d,
+                                                           const Eigen::Ref<const Eigen::VectorXd>& qd_d) {
+  NavigationEvaluation& e = ws.eval;
   e.valid = true;
   e.violated = NavigationFactor::None;
   e.violated_index = -1;
   n_factors_ = 0;
-  model_->forwardKinematics(data_, q);
+  model_->forwardKinematics(ws.data, q);
 
   // Each factor of β in its own file, named after it (docs/architecture.md §2).
   double h = 0.0, gamma = 0.0, dgamma_dt = 0.0;
-  distanceToGoal(mode, q, q_d, qd_d, h, gamma, dgamma_dt);
-  beltFactor(mode, h);
-  borderFactor(mode);
-  workspaceFactor(q);
-  jointLimitFactor(q);
+  distanceToGoal(ws, mode, q, q_d, qd_d, h, gamma, dgamma_dt);
+  beltFactor(ws, mode, h);
+  borderFactor(ws, mode);
+  workspaceFactor(ws, q);
+  jointLimitFactor(ws, q);
   if (params_.singularity_avoidance) {
-    singularityFactor();
+    singularityFactor(ws);
   } else {
     e.beta_singularity = 1.0;
     e.manipulability = 0.0;
   }
 
-  obstacleFactors(field_only);
+  obstacleFactors(ws, pass);
 
   // ---- validity: every factor must be > 0 (the first one ≤ 0, in order, is reported).
   for (int f = 0; f < n_factors_; ++f) {
@@ -189,7 +206,7 @@ const NavigationEvaluation& NavigationFunction::evaluate(NavigationMode mode, co
     return e;
   }
 
-  navigationValue(gamma, beta, gk, S, dgamma_dt, dbeta_dt);
+  navigationValue(ws, gamma, beta, gk, S, dgamma_dt, dbeta_dt);
   return e;
 }
 

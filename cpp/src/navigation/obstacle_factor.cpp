@@ -12,34 +12,46 @@ namespace surfctl {
 
 using navigation_detail::squash;
 
-void NavigationFunction::obstacleFactors(bool field_only) {
-  NavigationEvaluation& e = eval_;
+void NavigationFunction::obstacleFactors(Workspace& ws, ClearancePass pass) {
+  NavigationEvaluation& e = ws.eval;
+  ClearanceQuery& cq = ws.clearance;
   const double d = params_.obstacle_influence;
-  if (field_only) {
-    clearance_.evaluateNear(*model_, data_, d);
-  } else {
-    clearance_.evaluateNearWithMinima(*model_, data_, d);  // the log's minima, at evaluateNear's cost
+  switch (pass) {
+    case ClearancePass::WithMinima:
+      cq.evaluateNearWithMinima(*model_, ws.data, d);  // the log's minima, at evaluateNear's cost
+      break;
+    case ClearancePass::Near:
+      cq.evaluateNear(*model_, ws.data, d);
+      break;
+    case ClearancePass::AroundLast:
+      cq.evaluateAround(*model_, ws.data, d, main_.clearance);
+      break;
   }
-  e.min_clearance = clearance_.minValue();
-  e.min_clearance_pair = clearance_.argmin();
+  e.min_clearance = cq.minValue();
+  e.min_clearance_pair = cq.argmin();
   e.beta_obstacle_min = 1.0;
   e.beta_obstacle_argmin = -1;
-  for (int k = 0; k < clearance_.size(); ++k) {
-    const double c = clearance_.value(k);
-    if (c >= d) {
-      obstacle_factor_[k] = 1.0;
-      continue;
-    }
+  // Only the pairs below d have a factor other than 1; nearPair() lists them in index
+  // order, so the factors enter β in the same order whichever pass found them.
+  for (int n = 0; n < cq.nearCount(); ++n) {
+    const int k = cq.nearPair(n);
     double ds = 0.0;
-    const double s = squash(c, d, ds);
-    obstacle_factor_[k] = s;
-    tmp_ = ds * clearance_.gradient(k);
+    const double s = squash(cq.value(k), d, ds);
+    tmp_ = ds * cq.gradient(k);
     addFactor(s, tmp_, NavigationFactor::Obstacle, k);
     if (s < e.beta_obstacle_min) {
       e.beta_obstacle_min = s;
       e.beta_obstacle_argmin = k;
     }
   }
+}
+
+double NavigationFunction::obstacleFactor(int k) const {
+  const double c = main_.clearance.value(k);
+  const double d = params_.obstacle_influence;
+  if (c >= d) return 1.0;
+  double ds = 0.0;
+  return squash(c, d, ds);
 }
 
 }  // namespace surfctl

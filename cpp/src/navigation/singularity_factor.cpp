@@ -11,7 +11,7 @@ namespace surfctl {
 
 using navigation_detail::squash;
 
-void NavigationFunction::singularityFactor() {
+void NavigationFunction::singularityFactor(Workspace& ws) {
   // w = det(A), A = J_v J_vᵀ. ∂w/∂q_i = tr(adj(A) ∂A/∂q_i) = 2 tr(adj(A) J_v ∂J_vᵀ/∂q_i) =
   // 2 Σ_j a_j · ∂J_j/∂q_i with a_j the columns of adj(A) J_v: the adjugate instead of w·A⁻¹
   // keeps it finite at w = 0. For a revolute chain (Jacobi's identity on the derivative of
@@ -21,7 +21,7 @@ void NavigationFunction::singularityFactor() {
   //   ∂w/∂q_i = 2 (z_i · Σ_{j≥i} J_j × a_j + J_i · Σ_{j<i} a_j × z_j),
   // a suffix and a prefix sum: O(n) instead of the O(n²) columns of every ∂J/∂q_i.
   const int n = model_->dof();
-  model_->toolJacobian(data_, J6_);
+  model_->toolJacobian(ws.data, J6_);
   Jv_ = J6_.topRows(3);
   const Eigen::Matrix3d A = Jv_ * Jv_.transpose();
   const double w = A.determinant();
@@ -34,18 +34,18 @@ void NavigationFunction::singularityFactor() {
   Eigen::Vector3d suffix = Eigen::Vector3d::Zero();
   for (int i = n - 1; i >= 0; --i) {
     suffix += Jv_.col(i).cross(adjJ_.col(i));
-    tmp_[i] = model_->jointAxisWorld(data_, i).dot(suffix);
+    tmp_[i] = model_->jointAxisWorld(ws.data, i).dot(suffix);
   }
   Eigen::Vector3d prefix = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) {
     tmp_[i] = 2.0 * (tmp_[i] + Jv_.col(i).dot(prefix));
-    prefix += adjJ_.col(i).cross(model_->jointAxisWorld(data_, i));
+    prefix += adjJ_.col(i).cross(model_->jointAxisWorld(ws.data, i));
   }
-  eval_.manipulability = w;
+  ws.eval.manipulability = w;
   double ds = 0.0;
   const double s = squash((w - params_.manipulability_floor) / params_.manipulability_range, 1.0, ds);
   tmp_ *= ds / params_.manipulability_range;
-  eval_.beta_singularity = s;
+  ws.eval.beta_singularity = s;
   addFactor(s, tmp_, NavigationFactor::Singularity, -1);
 }
 

@@ -7,8 +7,8 @@
 // half-diagonal (the constructor sets both; docs/navigation.md §1).
 namespace surfctl {
 
-void NavigationFunction::workspaceFactor(const Eigen::Ref<const Eigen::VectorXd>& q) {
-  NavigationEvaluation& e = eval_;
+void NavigationFunction::workspaceFactor(Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  NavigationEvaluation& e = ws.eval;
   {
     const double bA = 1.0 - (q - q0_).squaredNorm() / r0_sq_;
     tmp_ = (-2.0 / r0_sq_) * (q - q0_);

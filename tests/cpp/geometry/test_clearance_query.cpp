@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "alloc_counter.hpp"
 #include "surfctl/geometry/body_sphere_covering.hpp"
@@ -173,6 +174,89 @@ TEST(ClearanceQuery, NearWithMinimaGivesTheFullEvaluationsMinima) {
   EXPECT_GT(skipped, 1000);  // it does cull (else it would be evaluate() under another name)
 }
 
+/// The pairs below the cutoff, in index order, are the near list every pass reports.
+void expectNearList(const ClearanceQuery& q, double cutoff, const char* what) {
+  std::vector<int> below;
+  for (int i = 0; i < q.size(); ++i)
+    if (q.value(i) < cutoff) below.push_back(i);
+  ASSERT_EQ(q.nearCount(), static_cast<int>(below.size())) << what;
+  for (int k = 0; k < q.nearCount(); ++k) EXPECT_EQ(q.nearPair(k), below[static_cast<std::size_t>(k)]) << what;
+}
+
+TEST(ClearanceQuery, AroundAReferenceGivesTheFullEvaluationsNearPairs) {
+  // π1's shifted points: the reference is the nominal evaluation (with or without the
+  // minima), the probe is evaluated a step away with the reference as its broad phase.
+  // The oracle is a full evaluate() at the moved configuration: every pair below the cutoff
+  // must come out bit for bit (so the navigation field does), and only pairs at or beyond
+  // it may be left out. Steps from π1's 1e-6 rad to 0.3 rad, where groups come into reach.
+  TwoPaperQueries q;
+  ClearanceQuery &full = q.full, &reference = q.other;
+  ClearanceQuery probe(q.model, q.scene), near(q.model, q.scene);
+  RobotModel& model = q.model;
+  RobotData moved(model);
+  std::mt19937 rng(13);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double steps[] = {1e-6, 1e-3, 0.03, 0.3};
+  int probe_evaluated = 0, near_evaluated = 0, below = 0;  // the former two at π1's steps (≤ 1e-3)
+  for (int trial = 0; trial < 240; ++trial) {
+    const double cutoff = trial % 2 == 0 ? 0.08 : 0.02;
+    const Eigen::VectorXd q0 = test::randomConfiguration(model, rng, 0.1);
+    model.forwardKinematics(q.data, q0);
+    if (trial % 3 == 0) {
+      reference.evaluateNear(model, q.data, cutoff);
+    } else {
+      reference.evaluateNearWithMinima(model, q.data, cutoff);
+    }
+    Eigen::VectorXd dir(7);
+    for (int j = 0; j < 7; ++j) dir[j] = n(rng);
+    const Eigen::VectorXd q1 = q0 + steps[trial % 4] * dir / dir.norm();
+    model.forwardKinematics(moved, q1);
+    full.evaluate(model, moved, cutoff);
+    probe.evaluateAround(model, moved, cutoff, reference);
+    near.evaluateNear(model, moved, cutoff);
+    for (int i = 0; i < full.size(); ++i) {
+      if (steps[trial % 4] <= 1e-3) {
+        probe_evaluated += std::isfinite(probe.value(i)) ? 1 : 0;
+        near_evaluated += std::isfinite(near.value(i)) ? 1 : 0;
+      }
+      if (full.value(i) < cutoff) {
+        ++below;
+        EXPECT_EQ(probe.value(i), full.value(i)) << "trial " << trial << ", " << full.describe(i);
+        EXPECT_EQ(probe.exact(i), full.exact(i));
+        EXPECT_TRUE(probe.gradient(i) == full.gradient(i));
+      } else {
+        EXPECT_GE(probe.value(i), cutoff) << "trial " << trial << ", " << full.describe(i);
+        if (std::isinf(probe.value(i))) {
+          EXPECT_TRUE(probe.gradient(i).isZero(0.0));
+        }
+      }
+    }
+    expectNearList(probe, cutoff, "evaluateAround");
+    expectNearList(full, cutoff, "evaluate");
+    expectNearList(reference, cutoff, "evaluateNear(WithMinima)");
+  }
+  EXPECT_GT(below, 500);                              // the comparison covers many near pairs
+  EXPECT_LT(probe_evaluated, near_evaluated * 3 / 4) << probe_evaluated << " vs " << near_evaluated;  // rules out more (measured 1021 vs 1431)
+}
+
+TEST(ClearanceQuery, AroundFallsBackWithoutAUsableReference) {
+  // A reference last evaluated by evaluate() (no broad phase to reuse), or the probe itself:
+  // evaluateAround is evaluateNear then, pair for pair.
+  TwoPaperQueries q;
+  ClearanceQuery &reference = q.other, near(q.model, q.scene);
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 20; ++trial) {
+    q.model.forwardKinematics(q.data, test::randomConfiguration(q.model, rng, 0.1));
+    reference.evaluate(q.model, q.data, 0.08);
+    q.full.evaluateAround(q.model, q.data, 0.08, trial % 2 == 0 ? reference : q.full);
+    near.evaluateNear(q.model, q.data, 0.08);
+    for (int i = 0; i < near.size(); ++i) {
+      EXPECT_EQ(q.full.value(i), near.value(i));
+      EXPECT_TRUE(q.full.gradient(i) == near.gradient(i));
+    }
+  }
+}
+
 TEST(ClearanceQuery, PairsAndExclusions) {
   RobotModel model = test::pa10();
   const Scene scene = paperScene(model);
@@ -195,13 +279,15 @@ TEST(ClearanceQuery, EvaluateAllocatesNothing) {
   if (!test::AllocationCounter::available()) GTEST_SKIP();
   RobotModel model = test::pa10();
   const Scene scene = paperScene(model);
-  ClearanceQuery query(model, scene);
+  ClearanceQuery query(model, scene), probe(model, scene);
   RobotData data(model);
   model.forwardKinematics(data, Eigen::VectorXd::Constant(7, 0.4));
   test::AllocationCounter counter;
   query.evaluate(model, data);
   query.evaluate(model, data, 0.1);
   query.evaluateNearWithMinima(model, data, 0.08);
+  probe.evaluateAround(model, data, 0.08, query);
+  probe.evaluateAround(model, data, 0.08, query);
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_TRUE(std::isfinite(query.minValue()));
 }

@@ -291,6 +291,55 @@ TEST(ModeSwitch, EntersOnceAndReportsLeaving) {
   EXPECT_EQ(sw.switchesToA(), 1);
 }
 
+TEST(NavigationFunction, NearbyEvaluationIsTheFieldAndLeavesTheLastOneAlone) {
+  // evaluateNearby (π1's shifted points) against a second navigation function's
+  // evaluate(…, field_only = true) at the same point: the field bit for bit, in both modes,
+  // from π1's step to far away; and last(), kinematics() and clearances() still the nominal's.
+  RobotModel model = placedPa10();
+  std::mt19937 rng(31);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double steps[] = {1e-6, 1e-3, 0.05, 0.5};
+  int compared = 0, with_obstacle_factors = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    const Eigen::VectorXd q = test::randomConfiguration(model, rng, 0.08);
+    std::shared_ptr<const Surface> surface = surfaceAtLevel(model, q, kDelta, rng);
+    const Scene scene = obstacleScene(model, surface);
+    NavigationFunction nav(model, scene, BeltZone(*surface, kDelta, kEpsD, kTip));
+    NavigationFunction oracle(model, scene, BeltZone(*surface, kDelta, kEpsD, kTip));
+    const NavigationMode mode = trial % 2 == 0 ? NavigationMode::A : NavigationMode::B;
+    Eigen::VectorXd q_d = q, qd_d(7), dir(7);
+    for (int i = 0; i < 7; ++i) {
+      q_d[i] += 0.3 * n(rng);
+      qd_d[i] = 0.3 * n(rng);
+      dir[i] = n(rng);
+    }
+    const NavigationEvaluation nominal = nav.evaluate(mode, q, q_d, qd_d);
+    const Eigen::Vector3d tip = model.toolPoint(nav.kinematics());
+    const double min_before = nav.clearances().minValue();
+    const Eigen::VectorXd q1 = q + steps[trial % 4] * dir / dir.norm();
+    const NavigationEvaluation& e = nav.evaluateNearby(mode, q1, q_d, qd_d);
+    const NavigationEvaluation& o = oracle.evaluate(mode, q1, q_d, qd_d, true);
+    ASSERT_EQ(e.valid, o.valid) << "trial " << trial;
+    EXPECT_EQ(e.violated, o.violated);
+    EXPECT_EQ(e.violated_index, o.violated_index);
+    EXPECT_EQ(e.beta_obstacle_min, o.beta_obstacle_min);
+    if (o.beta_obstacle_min < 1.0) ++with_obstacle_factors;
+    if (o.valid) {
+      ++compared;
+      EXPECT_EQ(e.V, o.V) << "trial " << trial;
+      EXPECT_EQ(e.dV_dt, o.dV_dt);
+      EXPECT_TRUE(e.grad == o.grad);
+      EXPECT_EQ(e.beta, o.beta);
+    }
+    EXPECT_EQ(nav.last().V, nominal.V);
+    EXPECT_TRUE(nav.last().grad == nominal.grad);
+    EXPECT_EQ(model.toolPoint(nav.kinematics()), tip);
+    EXPECT_EQ(nav.clearances().minValue(), min_before);
+  }
+  EXPECT_GT(compared, 40);
+  EXPECT_GT(with_obstacle_factors, 10);  // the obstacles shape the field in enough of them
+}
+
 TEST(NavigationFunction, EvaluateAndControlAllocateNothing) {
   if (!test::AllocationCounter::available()) GTEST_SKIP();
   RobotModel model = placedPa10();
@@ -299,10 +348,14 @@ TEST(NavigationFunction, EvaluateAndControlAllocateNothing) {
   std::shared_ptr<const Surface> surface = surfaceAtLevel(model, q, kDelta, rng);
   KinematicController ctrl(model, obstacleScene(model, surface), BeltZone(*surface, kDelta, kEpsD, kTip));
   const Eigen::VectorXd q_d = q + Eigen::VectorXd::Constant(7, 0.05), qd_d = Eigen::VectorXd::Constant(7, 0.1);
+  const Eigen::VectorXd q_near = q + Eigen::VectorXd::Constant(7, 1e-6);  // π1's shifted point
+  Eigen::VectorXd f(7);
   test::AllocationCounter counter;
   for (int k = 0; k < 3; ++k) {
     ctrl.compute(NavigationMode::A, q, q_d, qd_d);
+    ctrl.fieldNearby(NavigationMode::A, q_near, q_d, qd_d, f);
     ctrl.compute(NavigationMode::B, q, q_d, qd_d);
+    ctrl.fieldNearby(NavigationMode::B, q_near, q_d, qd_d, f);
   }
   EXPECT_EQ(counter.count(), 0u);
 }

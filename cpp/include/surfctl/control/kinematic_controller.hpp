@@ -94,6 +94,12 @@ class KinematicController {
   bool field(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
              const Eigen::Ref<const Eigen::VectorXd>& q_d, const Eigen::Ref<const Eigen::VectorXd>& qd_d,
              Eigen::Ref<Eigen::VectorXd> f, bool field_only = false);
+  /// field() at a configuration near the last compute()'s, by NavigationFunction::evaluateNearby:
+  /// the same f bit for bit, at a fraction of the clearances' cost, and navigation().last()
+  /// still describes the last compute(). Allocation-free.
+  bool fieldNearby(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
+                   const Eigen::Ref<const Eigen::VectorXd>& q_d, const Eigen::Ref<const Eigen::VectorXd>& qd_d,
+                   Eigen::Ref<Eigen::VectorXd> f);
 
   /// The output of the last compute().
   const KinematicOutput& last() const { return out_; }
@@ -108,6 +114,8 @@ class KinematicController {
   KinematicControllerParams params_;
   Eigen::VectorXd u_max_;
   KinematicOutput out_;
+  /// f from an evaluation: −k1 ∇V − (∂V/∂t / n) ∇V/(∇V² + reg), zero when invalid.
+  bool fieldFrom(const NavigationEvaluation& e, Eigen::Ref<Eigen::VectorXd> f) const;
 };
 
 }  // namespace surfctl

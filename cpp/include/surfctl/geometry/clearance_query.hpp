@@ -68,6 +68,20 @@ class ClearanceQuery {
   /// keep value +inf. (An exact tie between two pairs' values may name another pair than
   /// evaluate() would; the values agree.) Allocation-free.
   void evaluateNearWithMinima(const RobotModel& model, const RobotData& data, double cutoff);
+  /// evaluateNear() at a configuration close to the one `reference` (another query of the
+  /// same scene) last evaluated with evaluateNear() or evaluateNearWithMinima(), with what
+  /// `reference` found reused as the broad phase: a group, or a pair, is left out when its
+  /// lower bound there, less the distance its bounding sphere's centre, or the body
+  /// sphere's centre, has actually moved since (the bounds are 1-Lipschitz), still exceeds
+  /// what evaluateNear() would test it against; a group `reference` left out is tested at
+  /// its group level the same way. So only the pairs that can be within `cutoff` are
+  /// evaluated — for π1's shifted points, ε q̇ away from the nominal one, the dozen or so
+  /// pairs near an obstacle instead of every group's and pair's lower bound. Every pair
+  /// whose value is ≤ cutoff gets exactly what evaluateNear() gives it; every other pair is
+  /// +inf, inexact, with a zero gradient, and minValue() covers the evaluated pairs only.
+  /// Falls back to evaluateNear() when `reference` has no such evaluation or is this query.
+  /// Allocation-free.
+  void evaluateAround(const RobotModel& model, const RobotData& data, double cutoff, const ClearanceQuery& reference);
 
   int size() const { return static_cast<int>(pairs_.size()); }
   const ClearancePair& pair(int i) const { return pairs_[static_cast<std::size_t>(i)]; }
@@ -80,8 +94,14 @@ class ClearanceQuery {
   double minValue() const;
   /// The smallest clearance among pairs of one kind (+inf when there are none).
   double minValue(ClearanceKind kind) const;
-  /// minValue(kind) of every kind in one pass over the pairs (what a log row needs).
+  /// minValue(kind) of every kind, kept by the last evaluation as it went (what a log row
+  /// needs, without a pass over the pairs).
   ClearanceMinima minima() const;
+  /// The pairs whose value is below the cutoff of the last evaluation, in increasing index
+  /// order: nearPair(0 … nearCount() − 1). With the default cutoff of evaluate() (+inf),
+  /// every pair.
+  int nearCount() const { return near_count_; }
+  int nearPair(int k) const { return near_[static_cast<std::size_t>(k)]; }
   /// Human-readable pair name, e.g. "link4/2/0 x obstacle 0" (allocates: for logs only).
   std::string describe(int i) const;
   const Scene& scene() const { return scene_; }
@@ -92,6 +112,11 @@ class ClearanceQuery {
   void evaluatePair(const RobotModel& model, const RobotData& data, int i, const Eigen::Vector3d& p, double cutoff,
                     double& best);
   void zeroGradient(int i);
+  /// Value +inf, inexact, zero gradient: a pair left out.
+  void leaveOut(int i);
+  void beginPass();
+  /// The index into group_far_ / group_bound_ / group_cleared_ of pair i's target.
+  std::size_t targetOf(int i) const;
 
   // A group of consecutive body spheres on one link, with a bounding sphere (link frame)
   // that contains every sphere of the group: evaluateNear's broad phase.
@@ -116,8 +141,18 @@ class ClearanceQuery {
   std::vector<char> group_far_;          ///< [group × (obstacles + 1)]: skipped against that target
   std::vector<double> group_bound_;      ///< [group × (obstacles + 1)]: centre's lower bound there
   std::vector<char> group_cleared_;      ///< [group × (obstacles + 1)]: its pairs there hold +inf, zero gradient
+  std::vector<Eigen::Vector3d> group_center_world_;  ///< [group]: bounding-sphere centre at the last evaluateNear()
+  std::vector<double> lower_bound_;      ///< [pair]: the lower bound evaluatePair() compared with the cutoff
+  bool groups_current_ = false;          ///< group_* and lower_bound_ describe the last evaluateNear()
+  std::vector<int> near_;                ///< pairs below the last cutoff, increasing
+  int near_count_ = 0;
+  std::vector<int> around_written_;      ///< pairs evaluateAround() gave values to (to reset next time)
+  int around_written_count_ = -1;        ///< −1: the last pass was not evaluateAround()
   int tool_link_ = 0;
+  int first_tip_pair_ = 0;               ///< the tip's pairs are the last ones
   int argmin_ = -1;
+  double kind_best_[4] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                          std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
 };
 
 }  // namespace surfctl

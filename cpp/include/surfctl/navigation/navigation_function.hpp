@@ -20,8 +20,8 @@
 // boundaries nearer than d shape φ). ∇β = Σ_j ∇β_j ∏_{i≠j} β_i, with prefix/suffix
 // products (never dividing by a factor that may be 0).
 //
-// Real-time contract: construct once (it shares the model, and owns its RobotData and
-// clearance query); evaluate() allocates nothing and never throws. Outside the valid set (some
+// Real-time contract: construct once (it shares the model, and owns two workspaces of
+// kinematics, clearances and result: evaluate()'s and evaluateNearby()'s); evaluate() allocates nothing and never throws. Outside the valid set (some
 // factor ≤ 0, or γ^κ + β ≤ 0) it returns valid = false with the violated factor, V = +inf
 // marked by `value_finite = false`, and a zero gradient — never NaN.
 #include <Eigen/Core>
@@ -107,13 +107,25 @@ class NavigationFunction {
   const NavigationEvaluation& evaluate(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
                                        const Eigen::Ref<const Eigen::VectorXd>& q_d,
                                        const Eigen::Ref<const Eigen::VectorXd>& qd_d, bool field_only = false);
+  /// The field at a configuration near the last evaluate()'s (π1's shifted points, ε q̇
+  /// away), in a second workspace: last(), kinematics() and clearances() keep describing
+  /// the last evaluate(). Its clearances reuse that evaluation as their broad phase
+  /// (ClearanceQuery::evaluateAround: only the pairs that can be within the influence
+  /// distance after the distance each body sphere has moved are evaluated), so V, ∇V,
+  /// ∂V/∂t, φ, the factors and the validity are bit for bit evaluate(…, true)'s at this q,
+  /// at any distance from the last one (the farther, the fewer pairs it can rule out);
+  /// min_clearance covers the evaluated pairs only. The returned evaluation is valid until
+  /// the next evaluateNearby(). Allocation-free.
+  const NavigationEvaluation& evaluateNearby(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                             const Eigen::Ref<const Eigen::VectorXd>& q_d,
+                                             const Eigen::Ref<const Eigen::VectorXd>& qd_d);
 
-  const NavigationEvaluation& last() const { return eval_; }
-  /// The forward kinematics of the last evaluation's q (read-only: a caller needing the tool
+  const NavigationEvaluation& last() const { return main_.eval; }
+  /// The forward kinematics of the last evaluate()'s q (read-only: a caller needing the tool
   /// Jacobian or point at that q reads them here instead of computing them again).
-  const RobotData& kinematics() const { return data_; }
+  const RobotData& kinematics() const { return main_.data; }
   const NavigationParams& params() const { return params_; }
-  const ClearanceQuery& clearances() const { return clearance_; }
+  const ClearanceQuery& clearances() const { return main_.clearance; }
   const RobotModel& model() const { return *model_; }
   const std::shared_ptr<const RobotModel>& sharedModel() const { return model_; }
   const std::optional<BeltZone>& belt() const { return belt_; }
@@ -124,38 +136,51 @@ class NavigationFunction {
     if (belt_) belt_->setDepthBound(bound);
   }
   int dof() const { return model_->dof(); }
-  /// The squashed obstacle factor s_d(c_k) of clearance pair k at the last evaluation.
-  double obstacleFactor(int k) const { return obstacle_factor_[k]; }
+  /// The squashed obstacle factor s_d(c_k) of clearance pair k at the last evaluate().
+  double obstacleFactor(int k) const;
 
  private:
+  /// What one evaluation writes and a caller may read afterwards: the kinematics at its q,
+  /// its clearances and its result. evaluate() uses main_, evaluateNearby() probe_.
+  struct Workspace {
+    Workspace(const RobotModel& model, const Scene& scene);
+    RobotData data;
+    ClearanceQuery clearance;
+    NavigationEvaluation eval;
+  };
+  /// How an evaluation finds its clearances: with the log's minima, the near pairs only,
+  /// or the near pairs with main_'s last evaluation as the broad phase.
+  enum class ClearancePass { WithMinima, Near, AroundLast };
+
+  const NavigationEvaluation& evaluateIn(Workspace& ws, ClearancePass pass, NavigationMode mode,
+                                         const Eigen::Ref<const Eigen::VectorXd>& q,
+                                         const Eigen::Ref<const Eigen::VectorXd>& q_d,
+                                         const Eigen::Ref<const Eigen::VectorXd>& qd_d);
   void addFactor(double value, const Eigen::Ref<const Eigen::VectorXd>& grad, NavigationFactor kind, int index);
   // The terms of evaluate(), one formula family per source file (docs/architecture.md §2).
-  void distanceToGoal(NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
+  void distanceToGoal(Workspace& ws, NavigationMode mode, const Eigen::Ref<const Eigen::VectorXd>& q,
                       const Eigen::Ref<const Eigen::VectorXd>& q_d, const Eigen::Ref<const Eigen::VectorXd>& qd_d,
                       double& h, double& gamma, double& dgamma_dt);       // distance_to_goal.cpp: γ_A, γ_B
-  void beltFactor(NavigationMode mode, double h);                      // belt_factor.cpp: β_B
-  void borderFactor(NavigationMode mode);                              // border_factor.cpp: β_E
+  void beltFactor(Workspace& ws, NavigationMode mode, double h);       // belt_factor.cpp: β_B
+  void borderFactor(Workspace& ws, NavigationMode mode);               // border_factor.cpp: β_E
   /// ∇_q of a function of the tip centre from its gradient g_p there: J_vᵀ g_p.
-  void gradThroughTip(const Eigen::Vector3d& g_p, Eigen::VectorXd& out) const;
-  void workspaceFactor(const Eigen::Ref<const Eigen::VectorXd>& q);    // workspace_factor.cpp: β_A
-  void jointLimitFactor(const Eigen::Ref<const Eigen::VectorXd>& q);   // joint_limit_factor.cpp: β_b
-  void singularityFactor();                                           // singularity_factor.cpp: β_s
-  void obstacleFactors(bool field_only);                              // obstacle_factor.cpp: β_O
-  void navigationValue(double gamma, double beta, double gk, double S, double dgamma_dt,
-                       double dbeta_dt);                              // navigation_form.cpp: φ, V
+  void gradThroughTip(const RobotData& data, const Eigen::Vector3d& g_p, Eigen::VectorXd& out) const;
+  void workspaceFactor(Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q);   // workspace_factor.cpp: β_A
+  void jointLimitFactor(Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q);  // joint_limit_factor.cpp: β_b
+  void singularityFactor(Workspace& ws);                               // singularity_factor.cpp: β_s
+  void obstacleFactors(Workspace& ws, ClearancePass pass);             // obstacle_factor.cpp: β_O
+  void navigationValue(Workspace& ws, double gamma, double beta, double gk, double S, double dgamma_dt,
+                       double dbeta_dt);                               // navigation_form.cpp: φ, V
 
   std::shared_ptr<const RobotModel> model_;
-  RobotData data_;
-  ClearanceQuery clearance_;
+  Workspace main_, probe_;
   std::optional<BeltZone> belt_;
   NavigationParams params_;
   Eigen::VectorXd q0_;
   double r0_sq_ = 1.0;
   Eigen::VectorXd half_range_;
 
-  // Pre-allocated workspace.
-  NavigationEvaluation eval_;
-  Eigen::VectorXd obstacle_factor_;
+  // Pre-allocated scratch of one evaluation (either workspace's).
   Eigen::VectorXd factor_value_;          // all factors of this evaluation
   Eigen::MatrixXd factor_grad_;           // their gradients (columns)
   std::vector<NavigationFactor> factor_kind_;
