@@ -60,6 +60,8 @@ CollisionBroadPhase::CollisionBroadPhase(const std::vector<int>& sphere_body,
     cand_begin_.push_back(static_cast<int>(cand_group_.size()));
   }
   cand_near_.assign(cand_group_.size(), 0);
+  group_env_near_.assign(n_g, 1);
+  group_self_near_.assign(n_g, 1);
   slot_begin_.assign(1, 0);
   sphere_slot_.assign(n_s, 0);
   for (std::size_t i = 0; i < n_s; ++i) {
@@ -92,14 +94,22 @@ void CollisionBroadPhase::update(const BodyPoseView* bodies) {
                                       pos[1] + R[4] * c[0] + R[5] * c[1] + R[6] * c[2],
                                       pos[2] + R[8] * c[0] + R[9] * c[1] + R[10] * c[2]);
     char* far = &group_far_[g * n_t];
-    for (std::size_t t = 0; t < n_t; ++t) far[t] = targets_[t]->signedDistanceLowerBound(group_world_[g]) > gr.radius;
+    char any_near = 0;
+    for (std::size_t t = 0; t < n_t; ++t) {
+      far[t] = targets_[t]->signedDistanceLowerBound(group_world_[g]) > gr.radius;
+      any_near |= static_cast<char>(!far[t]);
+    }
+    group_env_near_[g] = any_near;
   }
   for (std::size_t g = 0; g < n_g; ++g) {
+    char any_near = 0;
     for (int m = cand_begin_[g]; m < cand_begin_[g + 1]; ++m) {
       const auto k = static_cast<std::size_t>(cand_group_[static_cast<std::size_t>(m)]);
       const double reach = groups_[g].radius + groups_[k].radius;
       cand_near_[static_cast<std::size_t>(m)] = !((group_world_[g] - group_world_[k]).squaredNorm() > reach * reach);
+      any_near |= cand_near_[static_cast<std::size_t>(m)];
     }
+    group_self_near_[g] = any_near;
   }
 }
 

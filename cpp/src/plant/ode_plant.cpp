@@ -84,18 +84,18 @@ void OdePlant::Impl::setState(const Eigen::Ref<const Eigen::VectorXd>& qv, const
   non_finite = false;
   velocity_ratio.setZero();
   event_count = 0;
-  const Projection pr = projectTip();
-  sensor.reset(pr.gradient, pr.signed_distance - opt.tip_radius);
+  const SurfaceDistance tip_d = tipDistance();
+  sensor.reset(tip_d.gradient, tip_d.signed_distance - opt.tip_radius);
 }
 
-Projection OdePlant::Impl::projectTip() const {
+SurfaceDistance OdePlant::Impl::tipDistance() const {
   const Eigen::Vector3d c = vec(dGeomGetPosition(tip));
   if (!c.allFinite()) {
-    Projection p;
-    p.signed_distance = std::numeric_limits<double>::quiet_NaN();
-    return p;
+    SurfaceDistance d;
+    d.signed_distance = std::numeric_limits<double>::quiet_NaN();
+    return d;
   }
-  return surface->project(c);
+  return surface->distance(c);
 }
 
 void OdePlant::Impl::addEvent(PlantEventType type, int substep, int sphere, int other, double depth) {
@@ -198,8 +198,7 @@ void OdePlant::Impl::step(const Eigen::Ref<const Eigen::VectorXd>& tau) {
     }
   }
 
-  const Projection pr = projectTip();
-  sensor.endPeriod(pr.signed_distance - opt.tip_radius);
+  sensor.endPeriod(tipDistance().signed_distance - opt.tip_radius);
 
   ++step_count;
   time = step_count * opt.period;

@@ -169,7 +169,7 @@ struct OdePlant::Impl {
   void placeBodies(const Eigen::Ref<const Eigen::VectorXd>& qv, const Eigen::Ref<const Eigen::VectorXd>& qdv);
   void readJoints(const Eigen::Ref<const Eigen::VectorXd>& reference);
   void setState(const Eigen::Ref<const Eigen::VectorXd>& qv, const Eigen::Ref<const Eigen::VectorXd>& qdv);
-  Projection projectTip() const;
+  SurfaceDistance tipDistance() const;  ///< the tip centre's σ and ∇σ (NaN σ when it is not finite)
   // ------------------------------------------------------------------ stepping
   void addEvent(PlantEventType type, int substep, int sphere, int other, double depth);
   void collidePair(std::size_t p, int substep, dContact& contact);

@@ -77,6 +77,7 @@ class CollisionBroadPhase {
   void forEachEnvironmentCandidate(Visit&& visit) const {
     const std::size_t n_t = targets_.size();
     for (std::size_t i = 0; i < sphere_group_.size(); ++i) {
+      if (!group_env_near_[static_cast<std::size_t>(sphere_group_[i])]) continue;
       const char* far = &group_far_[static_cast<std::size_t>(sphere_group_[i]) * n_t];
       const int* row = &env_pair_[i * n_t];
       for (std::size_t t = 0; t < n_t; ++t) {
@@ -91,6 +92,7 @@ class CollisionBroadPhase {
   void forEachSelfCandidate(Visit&& visit) const {
     for (std::size_t i = 0; i < sphere_group_.size(); ++i) {
       const auto g = static_cast<std::size_t>(sphere_group_[i]);
+      if (!group_self_near_[g]) continue;
       const int* slot = &slot_begin_[static_cast<std::size_t>(sphere_slot_[i])];
       for (int m = cand_begin_[g], j = 0; m < cand_begin_[g + 1]; ++m, ++j) {
         if (!cand_near_[static_cast<std::size_t>(m)]) continue;
@@ -112,6 +114,9 @@ class CollisionBroadPhase {
   // slot_pairs_[slot_begin_[sphere_slot_[i] + m] .. slot_begin_[sphere_slot_[i] + m + 1]).
   std::vector<int> cand_begin_, cand_group_, sphere_slot_, slot_begin_, slot_pairs_;
   std::vector<char> cand_near_;
+  // Per group, this sub-step: some target not proven clear / some candidate group near
+  // (lets the visits skip a whole group's spheres without changing their order).
+  std::vector<char> group_env_near_, group_self_near_;
 };
 
 }  // namespace surfctl
