@@ -68,6 +68,7 @@ ClearanceQuery::ClearanceQuery(const RobotModel& model, const Scene& scene) : sc
   group_bound_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0.0);
   group_cleared_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0);
   group_center_world_.assign(groups_.size(), Eigen::Vector3d::Zero());
+  group_stale_.assign(groups_.size() * static_cast<std::size_t>(n_obstacles + 1), 0);
   lower_bound_.assign(pairs_.size(), -std::numeric_limits<double>::infinity());
   near_.assign(pairs_.size(), -1);
   around_written_.assign(pairs_.size(), -1);
@@ -77,6 +78,12 @@ ClearanceQuery::ClearanceQuery(const RobotModel& model, const Scene& scene) : sc
 std::size_t ClearanceQuery::targetOf(int i) const {
   const ClearancePair& pr = pairs_[static_cast<std::size_t>(i)];
   return pr.kind == ClearanceKind::BodySurface ? scene_.obstacles.size() : static_cast<std::size_t>(pr.other);
+}
+
+double ClearanceQuery::targetLowerBound(std::size_t t, const Eigen::Vector3d& p) const {
+  if (t < scene_.obstacles.size()) return scene_.obstacles[t].shape().signedDistanceLowerBound(p);
+  // Without a surface there is no pair to reach: the target counts as left out.
+  return scene_.surface ? scene_.surface->signedDistanceLowerBound(p) : std::numeric_limits<double>::infinity();
 }
 
 void ClearanceQuery::leaveOut(int i) {
@@ -193,10 +200,16 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
   const std::size_t n_targets = scene_.obstacles.size() + 1;  // obstacles, then the surface
   beginPass();
   around_written_count_ = -1;
+  // The last evaluateNear()'s group bounds, lowered by the distance each group's centre has
+  // moved since, are still lower bounds (1-Lipschitz): a group they still prove far is far
+  // without a new bound; any other gets a fresh one, so which groups are far is exactly what
+  // fresh bounds decide.
+  const bool reuse = groups_current_;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t gi = 0; gi < groups_.size(); ++gi) {
     const SphereGroup& g = groups_[gi];
     const Eigen::Vector3d c = model.pointPosition(data, g.link, g.center);
+    const double moved = reuse ? (c - group_center_world_[gi]).norm() : 0.0;
     group_center_world_[gi] = c;
     // Every sphere of the group lies inside its bounding sphere, so (the lower bound being
     // 1-Lipschitz) its own bound minus its radius is ≥ the group's bound minus the group's
@@ -204,14 +217,17 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
     const double threshold = cutoff + g.radius + 1e-9;
     char* far = &group_far_[gi * n_targets];
     double* bound = &group_bound_[gi * n_targets];
-    for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
-      bound[o] = scene_.obstacles[o].shape().signedDistanceLowerBound(c);
-      far[o] = bound[o] > threshold ? 1 : 0;
+    char* stale = &group_stale_[gi * n_targets];
+    for (std::size_t t = 0; t < n_targets; ++t) {
+      if (reuse && far[t] && bound[t] - moved > threshold) {
+        bound[t] -= moved;
+        stale[t] = 1;
+      } else {
+        bound[t] = targetLowerBound(t, c);
+        stale[t] = 0;
+        far[t] = bound[t] > threshold ? 1 : 0;
+      }
     }
-    // Without a surface there is no pair to reach: the target counts as left out.
-    bound[n_targets - 1] =
-        scene_.surface ? scene_.surface->signedDistanceLowerBound(c) : std::numeric_limits<double>::infinity();
-    far[n_targets - 1] = bound[n_targets - 1] > threshold ? 1 : 0;
     // A pair left out by the previous call is still +inf, inexact, with a zero gradient:
     // a group left out against every target again has nothing to write.
     char* cleared = &group_cleared_[gi * n_targets];
@@ -318,8 +334,15 @@ void ClearanceQuery::evaluateNearWithMinima(const RobotModel& model, const Robot
       const bool surface = t == n_targets - 1;
       double& kind_best = surface ? best_surface : best_obstacle;
       // Every member's value is ≥ this (1-Lipschitz bound; the margin covers rounding), so
-      // a group above the kind's minimum cannot change it.
-      if (group_bound_[gi * n_targets + t] - g.radius - 1e-9 > kind_best) continue;
+      // a group above the kind's minimum cannot change it. A lowered bound that cannot tell
+      // is made fresh first: the groups looked at are those fresh bounds choose.
+      const std::size_t k = gi * n_targets + t;
+      if (group_bound_[k] - g.radius - 1e-9 > kind_best) continue;
+      if (group_stale_[k]) {
+        group_bound_[k] = targetLowerBound(t, group_center_world_[gi]);
+        group_stale_[k] = 0;
+        if (group_bound_[k] - g.radius - 1e-9 > kind_best) continue;
+      }
       group_cleared_[gi * n_targets + t] = 0;  // its pairs get values now
       for (int s = g.first; s < g.first + g.count; ++s) {
         const int first = sphere_first_pair_[static_cast<std::size_t>(s)];

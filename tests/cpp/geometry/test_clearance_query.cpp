@@ -183,6 +183,41 @@ void expectNearList(const ClearanceQuery& q, double cutoff, const char* what) {
   for (int k = 0; k < q.nearCount(); ++k) EXPECT_EQ(q.nearPair(k), below[static_cast<std::size_t>(k)]) << what;
 }
 
+TEST(ClearanceQuery, NearAlongAMotionKeepsTheFullEvaluationsValues) {
+  // Consecutive evaluations along a motion, as the controller's nominal evaluation runs:
+  // evaluateNear reuses its last group bounds lowered by the distance moved. Against a
+  // fresh evaluate() at every step: the same near pairs bit for bit and the same minima.
+  TwoPaperQueries q;
+  ClearanceQuery &full = q.full, &along = q.other;
+  std::mt19937 rng(23);
+  std::normal_distribution<double> n(0.0, 1.0);
+  int near_pairs = 0;
+  for (int path = 0; path < 12; ++path) {
+    const Eigen::VectorXd q0 = test::randomConfiguration(q.model, rng, 0.1);
+    Eigen::VectorXd dir(7);
+    for (int j = 0; j < 7; ++j) dir[j] = n(rng);
+    dir *= (path % 3 == 0 ? 1e-4 : 3e-3) / dir.norm();  // rad per step: tracking, and a fast approach
+    for (int step = 0; step < 150; ++step) {
+      q.model.forwardKinematics(q.data, q0 + step * dir);
+      full.evaluate(q.model, q.data, 0.08);
+      along.evaluateNearWithMinima(q.model, q.data, 0.08);
+      for (ClearanceKind kind : {ClearanceKind::BodyObstacle, ClearanceKind::BodySurface, ClearanceKind::TipRegion,
+                                 ClearanceKind::TipObstacle}) {
+        EXPECT_EQ(along.minima().of(kind), full.minValue(kind)) << "path " << path << ", step " << step;
+      }
+      EXPECT_EQ(along.minValue(), full.minValue());
+      for (int i = 0; i < full.size(); ++i) {
+        if (!(full.value(i) < 0.08)) continue;
+        ++near_pairs;
+        EXPECT_EQ(along.value(i), full.value(i)) << "path " << path << ", step " << step;
+        EXPECT_TRUE(along.gradient(i) == full.gradient(i));
+      }
+      expectNearList(along, 0.08, "evaluateNearWithMinima along a motion");
+    }
+  }
+  EXPECT_GT(near_pairs, 1000);
+}
+
 TEST(ClearanceQuery, AroundAReferenceGivesTheFullEvaluationsNearPairs) {
   // π1's shifted points: the reference is the nominal evaluation (with or without the
   // minima), the probe is evaluated a step away with the reference as its broad phase.

@@ -54,7 +54,10 @@ class ClearanceQuery {
   /// one link, with a bounding sphere), and a group whose bounding sphere's lower bound
   /// (Surface::signedDistanceLowerBound, 1-Lipschitz) exceeds cutoff + its radius is
   /// skipped against that obstacle or surface — every pair in it would have been left
-  /// unrefined by evaluate(). Skipped pairs get value +inf (not their lower bound),
+  /// unrefined by evaluate(). Consecutive calls reuse the last call's group bounds lowered by
+  /// the distance each group's centre has moved (still lower bounds): a group they prove far
+  /// needs no new bound, any other gets one, so the groups skipped are the same.
+  /// Skipped pairs get value +inf (not their lower bound),
   /// exact() false and a zero gradient; every other pair gets exactly what evaluate()
   /// gives it, so value(i) and gradient(i) agree with evaluate() for every pair whose
   /// value is ≤ cutoff, and minValue() does whenever it is ≤ cutoff. Allocation-free.
@@ -115,6 +118,8 @@ class ClearanceQuery {
   /// Value +inf, inexact, zero gradient: a pair left out.
   void leaveOut(int i);
   void beginPass();
+  /// The lower bound of target t (an obstacle, or the surface last) at p.
+  double targetLowerBound(std::size_t t, const Eigen::Vector3d& p) const;
   /// The index into group_far_ / group_bound_ / group_cleared_ of pair i's target.
   std::size_t targetOf(int i) const;
 
@@ -139,9 +144,10 @@ class ClearanceQuery {
   std::vector<int> sphere_pair_count_;
   std::vector<SphereGroup> groups_;
   std::vector<char> group_far_;          ///< [group × (obstacles + 1)]: skipped against that target
-  std::vector<double> group_bound_;      ///< [group × (obstacles + 1)]: centre's lower bound there
+  std::vector<double> group_bound_;      ///< [group × (obstacles + 1)]: a lower bound at the centre there
   std::vector<char> group_cleared_;      ///< [group × (obstacles + 1)]: its pairs there hold +inf, zero gradient
   std::vector<Eigen::Vector3d> group_center_world_;  ///< [group]: bounding-sphere centre at the last evaluateNear()
+  std::vector<char> group_stale_;        ///< [group × (obstacles + 1)]: group_bound_ is an earlier bound less the motion since
   std::vector<double> lower_bound_;      ///< [pair]: the lower bound evaluatePair() compared with the cutoff
   bool groups_current_ = false;          ///< group_* and lower_bound_ describe the last evaluateNear()
   std::vector<int> near_;                ///< pairs below the last cutoff, increasing
