@@ -45,6 +45,7 @@ CollisionBroadPhase::CollisionBroadPhase(const std::vector<int>& sphere_body,
   }
   group_world_.assign(groups_.size(), Eigen::Vector3d::Zero());
   group_far_.assign(groups_.size() * n_t, 0);
+  group_bound_.assign(groups_.size() * n_t, 0.0);
   const std::size_t n_g = groups_.size();
   cand_begin_.assign(1, 0);
   for (std::size_t g = 0; g < n_g; ++g) {
@@ -90,17 +91,29 @@ void CollisionBroadPhase::update(const BodyPoseView* bodies) {
     const double* pos = b.position;
     const double* R = b.rotation;
     const Eigen::Vector3d& c = gr.center;
-    group_world_[g] = Eigen::Vector3d(pos[0] + R[0] * c[0] + R[1] * c[1] + R[2] * c[2],
-                                      pos[1] + R[4] * c[0] + R[5] * c[1] + R[6] * c[2],
-                                      pos[2] + R[8] * c[0] + R[9] * c[1] + R[10] * c[2]);
+    const Eigen::Vector3d world(pos[0] + R[0] * c[0] + R[1] * c[1] + R[2] * c[2],
+                                pos[1] + R[4] * c[0] + R[5] * c[1] + R[6] * c[2],
+                                pos[2] + R[8] * c[0] + R[9] * c[1] + R[10] * c[2]);
+    // The last sub-step's bounds less the distance moved are still lower bounds (1-Lipschitz)
+    // and never above a fresh one: where they prove the group clear it is, and elsewhere a
+    // fresh bound decides, so the candidates are exactly those of fresh bounds.
+    const double moved = placed_ ? (world - group_world_[g]).norm() : 0.0;
+    group_world_[g] = world;
     char* far = &group_far_[g * n_t];
+    double* bound = &group_bound_[g * n_t];
     char any_near = 0;
     for (std::size_t t = 0; t < n_t; ++t) {
-      far[t] = targets_[t]->signedDistanceLowerBound(group_world_[g]) > gr.radius;
+      if (placed_ && far[t] && bound[t] - moved > gr.radius) {
+        bound[t] -= moved;
+      } else {
+        bound[t] = targets_[t]->signedDistanceLowerBound(world);
+        far[t] = bound[t] > gr.radius;
+      }
       any_near |= static_cast<char>(!far[t]);
     }
     group_env_near_[g] = any_near;
   }
+  placed_ = true;
   for (std::size_t g = 0; g < n_g; ++g) {
     char any_near = 0;
     for (int m = cand_begin_[g]; m < cand_begin_[g + 1]; ++m) {

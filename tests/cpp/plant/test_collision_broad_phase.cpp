@@ -159,6 +159,38 @@ TEST(CollisionBroadPhase, ListsEveryPairTheExactTestsCouldAcceptInOrder) {
   EXPECT_GT(culled, listed) << "most random pairs are far apart and should be culled";
 }
 
+TEST(CollisionBroadPhase, ConsecutiveUpdatesListWhatAFreshOneLists) {
+  // Sub-step after sub-step the bodies move a little, and update() reuses its last bounds
+  // lowered by the distance moved: the candidates, in order, must be a fresh instance's.
+  std::mt19937 rng(19);
+  const Scene s = makeScene(rng);
+  CollisionBroadPhase along = make(s);
+  std::normal_distribution<double> n(0.0, 1.0);
+  int listed = 0;
+  for (int path = 0; path < 8; ++path) {
+    Poses P = randomPoses(rng, 3, 0.5);
+    std::vector<Eigen::Vector3d> velocity(3);
+    for (Eigen::Vector3d& v : velocity) v = Eigen::Vector3d(n(rng), n(rng), n(rng)) * (path % 2 == 0 ? 1e-3 : 1e-2);
+    for (int step = 0; step < 100; ++step) {
+      for (std::size_t b = 0; b < 3; ++b)
+        for (int r = 0; r < 3; ++r) P.p[b][static_cast<std::size_t>(r)] += velocity[b][r];
+      along.update(P.views.data());
+      CollisionBroadPhase fresh = make(s);
+      fresh.update(P.views.data());
+      std::vector<int> a, f;
+      along.forEachEnvironmentCandidate([&](std::size_t p) { a.push_back(static_cast<int>(p)); });
+      along.forEachSelfCandidate([&](std::size_t p) { a.push_back(static_cast<int>(p)); });
+      fresh.forEachEnvironmentCandidate([&](std::size_t p) { f.push_back(static_cast<int>(p)); });
+      fresh.forEachSelfCandidate([&](std::size_t p) { f.push_back(static_cast<int>(p)); });
+      EXPECT_EQ(a, f) << "path " << path << ", step " << step;
+      for (std::size_t g = 0; g < along.groups().size(); ++g)
+        for (std::size_t t = 0; t < s.targets.size(); ++t) EXPECT_EQ(along.groupFar(g, t), fresh.groupFar(g, t));
+      listed += static_cast<int>(a.size());
+    }
+  }
+  EXPECT_GT(listed, 500);
+}
+
 TEST(CollisionBroadPhase, FarBodiesListNothing) {
   std::mt19937 rng(3);
   const Scene s = makeScene(rng);

@@ -108,6 +108,8 @@ class CollisionBroadPhase {
   std::vector<int> env_pair_;               // [sphere × target] → pair index, −1 none
   std::vector<Eigen::Vector3d> group_world_;  // this sub-step
   std::vector<char> group_far_;             // [group × target]: beyond reach of that target
+  std::vector<double> group_bound_;         // [group × target]: a lower bound of the target's distance at the centre
+  bool placed_ = false;                     // update() has run: group_world_ and group_bound_ are the last sub-step's
   // For group g, the candidate groups cand_group_[cand_begin_[g] .. cand_begin_[g + 1])
   // and whether their bounds overlap this sub-step (cand_near_, same index); for sphere i
   // and the m-th candidate group of its group, its pairs in ascending order
