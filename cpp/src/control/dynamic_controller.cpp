@@ -138,8 +138,8 @@ void DynamicController::boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd
   const RobotModel& m = model();
   const double T = params_.period, a_b = params_.contact_braking;
   toolKinematics();
-  const BeltState contact = belt->state(m.toolPoint(kin_.navigation().kinematics()));
-  normal_q_.noalias() = J6_.topRows(3).transpose() * contact.projection.gradient;
+  const BeltLevel contact = belt->level(m.toolPoint(kin_.navigation().kinematics()));
+  normal_q_.noalias() = J6_.topRows(3).transpose() * contact.grad_h;
   const double outward_now = normal_q_.dot(qd);
   const double outward_next = outward_now + T * normal_q_.dot(d.y);
   // The gap one period from now at the present approach speed: the profile's distance left.

@@ -123,11 +123,20 @@ std::string BeltZone::startBorderProblem(const Eigen::Vector3d& tip) const {
          "'s border; expected at least " + marginText(*this);
 }
 
-double BeltZone::h(const Eigen::Vector3d& p) const {
-  return surface_->project(p).signed_distance - tip_radius_ + delta_ + eps_d_;
+BeltLevel BeltZone::level(const Eigen::Vector3d& p) const {
+  const SurfaceDistance sd = surface_->distance(p);
+  BeltLevel l;
+  l.gap = sd.signed_distance - tip_radius_;
+  l.h = l.gap + delta_ + eps_d_;  // as state() rounds it
+  l.grad_h = sd.gradient;
+  return l;
 }
 
-Eigen::Vector3d BeltZone::hGradient(const Eigen::Vector3d& p) const { return surface_->project(p).gradient; }
+double BeltZone::h(const Eigen::Vector3d& p) const {
+  return surface_->distance(p).signed_distance - tip_radius_ + delta_ + eps_d_;
+}
+
+Eigen::Vector3d BeltZone::hGradient(const Eigen::Vector3d& p) const { return surface_->distance(p).gradient; }
 
 BeltRegion BeltZone::regionOf(double h) const {
   if (h < 0.0) return BeltRegion::Inside;

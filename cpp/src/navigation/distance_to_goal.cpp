@@ -18,9 +18,9 @@ void NavigationFunction::distanceToGoal(Workspace& ws, NavigationMode mode, cons
   if (belt_) {
     const Eigen::Vector3d tip = model_->toolPoint(ws.data);
     if (tip.allFinite()) {
-      const BeltState bs = belt_->state(tip);
-      h = bs.h;
-      grad_h_p = bs.grad_h;
+      const BeltLevel bl = belt_->level(tip);
+      h = bl.h;
+      grad_h_p = bl.grad_h;
     }
   }
   e.h = h;

@@ -167,6 +167,10 @@ TEST(BeltZone, StateFieldsAndGradients) {
       EXPECT_EQ(st.penetration, -st.gap);
       EXPECT_EQ(st.h, zone.h(p));
       EXPECT_EQ(st.grad_h, zone.hGradient(p));
+      const BeltLevel lv = zone.level(p);  // the control step's cheaper query: the same bits
+      EXPECT_EQ(lv.h, st.h);
+      EXPECT_EQ(lv.gap, st.gap);
+      EXPECT_EQ(lv.grad_h, st.grad_h);
       EXPECT_EQ(st.grad_h, pr.gradient);
       // A bounded surface's belt ends δ + ε_d inside its border (test_belt_border.cpp).
       const BeltRegion by_level = zone.regionOf(st.h);

@@ -57,6 +57,14 @@ struct BeltState {
   BeltRegion region = BeltRegion::Outside;
 };
 
+/// The level part of BeltState (state()'s h, ∇h and gap, bit for bit), without the closest
+/// point's parameters, the border and the region: what the control step needs each period.
+struct BeltLevel {
+  double h = 0.0;
+  Eigen::Vector3d grad_h = Eigen::Vector3d::Zero();
+  double gap = 0.0;  ///< σ(p) − r_tip
+};
+
 class BeltZone {
  public:
   /// Throws std::invalid_argument naming the field: delta finite > 0, eps_d finite ≥ 0,
@@ -92,6 +100,8 @@ class BeltZone {
   double h(const Eigen::Vector3d& p) const;
   Eigen::Vector3d hGradient(const Eigen::Vector3d& p) const;
   BeltState state(const Eigen::Vector3d& p) const;
+  /// state(p)'s h, ∇h and gap from Surface::distance (cheaper). Throws like h().
+  BeltLevel level(const Eigen::Vector3d& p) const;
   BeltRegion region(const Eigen::Vector3d& p) const { return state(p).region; }
   /// The classification of a level value (boundary conventions above), ignoring the border.
   BeltRegion regionOf(double h) const;
