@@ -182,6 +182,7 @@ void ClearanceQuery::evaluatePair(const RobotModel& model, const RobotData& data
 void ClearanceQuery::evaluate(const RobotModel& model, const RobotData& data, double cutoff) {
   beginPass();
   groups_current_ = false;
+  minima_pending_ = false;
   around_written_count_ = -1;
   std::fill(group_cleared_.begin(), group_cleared_.end(), 0);
   for (std::size_t s = 0; s < scene_.body_spheres.size(); ++s) {
@@ -259,6 +260,8 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
   const Eigen::Vector3d tip = model.toolPoint(data);
   for (int i = first_tip_pair_; i < size(); ++i) evaluatePair(model, data, i, tip, cutoff, best);
   groups_current_ = true;
+  minima_pending_ = true;
+  near_cutoff_ = cutoff;
 }
 
 void ClearanceQuery::evaluateAround(const RobotModel& model, const RobotData& data, double cutoff,
@@ -271,6 +274,7 @@ void ClearanceQuery::evaluateAround(const RobotModel& model, const RobotData& da
   const std::size_t n_targets = scene_.obstacles.size() + 1;
   beginPass();
   groups_current_ = false;
+  minima_pending_ = false;
   std::fill(group_cleared_.begin(), group_cleared_.end(), 0);  // evaluateNear() must write every pair next
   if (around_written_count_ < 0) {
     for (int i = 0; i < size(); ++i) leaveOut(i);
@@ -322,6 +326,13 @@ void ClearanceQuery::evaluateAround(const RobotModel& model, const RobotData& da
 
 void ClearanceQuery::evaluateNearWithMinima(const RobotModel& model, const RobotData& data, double cutoff) {
   evaluateNear(model, data, cutoff);
+  completeMinima(model, data);
+}
+
+void ClearanceQuery::completeMinima(const RobotModel& model, const RobotData& data) {
+  if (!minima_pending_) return;
+  minima_pending_ = false;
+  const double cutoff = near_cutoff_;
   const std::size_t n_targets = scene_.obstacles.size() + 1;
   double best = minValue();
   const ClearanceMinima found = minima();

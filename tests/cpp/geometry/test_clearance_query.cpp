@@ -183,6 +183,67 @@ void expectNearList(const ClearanceQuery& q, double cutoff, const char* what) {
   for (int k = 0; k < q.nearCount(); ++k) EXPECT_EQ(q.nearPair(k), below[static_cast<std::size_t>(k)]) << what;
 }
 
+TEST(ClearanceQuery, MinimaCompletedLaterAreTheNearPassWithMinima) {
+  // The minima on demand: evaluateNear now, π1's probe evaluated around it, completeMinima
+  // afterwards. Against evaluateNearWithMinima at the same kinematics, every value, flag,
+  // gradient, near list, minimum and argmin bit for bit; the probe sees the nominal pass
+  // before its minima and still gives evaluate()'s near pairs.
+  TwoPaperQueries q;
+  ClearanceQuery &with = q.full, &later = q.other;
+  ClearanceQuery probe(q.model, q.scene), full(q.model, q.scene);
+  RobotData moved(q.model);
+  std::mt19937 rng(29);
+  std::normal_distribution<double> n(0.0, 1.0);
+  int completed_pairs = 0;
+  for (int path = 0; path < 8; ++path) {
+    const Eigen::VectorXd q0 = test::randomConfiguration(q.model, rng, 0.1);
+    Eigen::VectorXd dir(7);
+    for (int j = 0; j < 7; ++j) dir[j] = n(rng);
+    dir *= 2e-3 / dir.norm();
+    for (int step = 0; step < 40; ++step) {
+      const double cutoff = path % 2 == 0 ? 0.08 : 0.02;
+      const Eigen::VectorXd qk = q0 + step * dir;
+      q.model.forwardKinematics(q.data, qk);
+      with.evaluateNearWithMinima(q.model, q.data, cutoff);
+      later.evaluateNear(q.model, q.data, cutoff);
+      EXPECT_TRUE(later.minimaPending());
+      int before = 0;
+      for (int i = 0; i < later.size(); ++i) before += std::isfinite(later.value(i)) ? 1 : 0;
+      q.model.forwardKinematics(moved, qk + 1e-6 * dir / dir.norm());
+      probe.evaluateAround(q.model, moved, cutoff, later);
+      full.evaluate(q.model, moved, cutoff);
+      for (int i = 0; i < full.size(); ++i) {
+        if (full.value(i) < cutoff) {
+          EXPECT_EQ(probe.value(i), full.value(i)) << full.describe(i);
+        }
+      }
+      later.completeMinima(q.model, q.data);
+      EXPECT_FALSE(later.minimaPending());
+      for (int i = 0; i < later.size(); ++i) {
+        completed_pairs += std::isfinite(later.value(i)) ? 1 : 0;
+        EXPECT_EQ(later.value(i), with.value(i)) << "path " << path << ", step " << step << ", " << with.describe(i);
+        EXPECT_EQ(later.exact(i), with.exact(i));
+        EXPECT_TRUE(later.gradient(i) == with.gradient(i));
+      }
+      completed_pairs -= before;
+      for (ClearanceKind kind : {ClearanceKind::BodyObstacle, ClearanceKind::BodySurface, ClearanceKind::TipRegion,
+                                 ClearanceKind::TipObstacle}) {
+        EXPECT_EQ(later.minima().of(kind), with.minima().of(kind));
+      }
+      EXPECT_EQ(later.minValue(), with.minValue());
+      EXPECT_EQ(later.argmin(), with.argmin());
+      expectNearList(later, cutoff, "evaluateNear + completeMinima");
+      later.completeMinima(q.model, q.data);  // a second call changes nothing
+      EXPECT_EQ(later.minValue(), with.minValue());
+    }
+  }
+  EXPECT_GT(completed_pairs, 100);  // completing did evaluate pairs evaluateNear had left out
+  // After evaluate() or evaluateAround() there is nothing to complete.
+  full.completeMinima(q.model, moved);
+  EXPECT_FALSE(full.minimaPending());
+  EXPECT_FALSE(probe.minimaPending());
+}
+
 TEST(ClearanceQuery, NearAlongAMotionKeepsTheFullEvaluationsValues) {
   // Consecutive evaluations along a motion, as the controller's nominal evaluation runs:
   // evaluateNear reuses its last group bounds lowered by the distance moved. Against a
@@ -323,6 +384,8 @@ TEST(ClearanceQuery, EvaluateAllocatesNothing) {
   query.evaluateNearWithMinima(model, data, 0.08);
   probe.evaluateAround(model, data, 0.08, query);
   probe.evaluateAround(model, data, 0.08, query);
+  query.evaluateNear(model, data, 0.08);
+  query.completeMinima(model, data);
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_TRUE(std::isfinite(query.minValue()));
 }

@@ -71,6 +71,15 @@ class ClearanceQuery {
   /// keep value +inf. (An exact tie between two pairs' values may name another pair than
   /// evaluate() would; the values agree.) Allocation-free.
   void evaluateNearWithMinima(const RobotModel& model, const RobotData& data, double cutoff);
+  /// The second half of evaluateNearWithMinima(), for a caller that needs the field's pairs
+  /// now and the minima later (the navigation function's minima on demand): after
+  /// evaluateNear(model, data, cutoff) with the same `data` (its kinematics unchanged), the
+  /// values, minima and argmin become evaluateNearWithMinima()'s, bit for bit. Does nothing
+  /// when the last pass was not evaluateNear() or its minima are complete already.
+  /// Allocation-free.
+  void completeMinima(const RobotModel& model, const RobotData& data);
+  /// True after evaluateNear() until completeMinima() (or another pass) runs.
+  bool minimaPending() const { return minima_pending_; }
   /// evaluateNear() at a configuration close to the one `reference` (another query of the
   /// same scene) last evaluated with evaluateNear() or evaluateNearWithMinima(), with what
   /// `reference` found reused as the broad phase: a group, or a pair, is left out when its
@@ -150,6 +159,8 @@ class ClearanceQuery {
   std::vector<char> group_stale_;        ///< [group × (obstacles + 1)]: group_bound_ is an earlier bound less the motion since
   std::vector<double> lower_bound_;      ///< [pair]: the lower bound evaluatePair() compared with the cutoff
   bool groups_current_ = false;          ///< group_* and lower_bound_ describe the last evaluateNear()
+  bool minima_pending_ = false;          ///< the last pass was evaluateNear(), without completeMinima() yet
+  double near_cutoff_ = 0.0;             ///< that evaluateNear()'s cutoff
   std::vector<int> near_;                ///< pairs below the last cutoff, increasing
   int near_count_ = 0;
   std::vector<int> around_written_;      ///< pairs evaluateAround() gave values to (to reset next time)
