@@ -2,6 +2,8 @@
 
 #include "model/robot_model_impl.hpp"
 
+#include <cstring>
+
 namespace surfctl {
 
 RobotData::Impl::Impl(const RobotModel::Impl& m) : model(&m), revision(m.revision) {
@@ -13,6 +15,7 @@ RobotData::Impl::Impl(const RobotModel::Impl& m) : model(&m), revision(m.revisio
   link_pose.assign(m.desc.links.size(), Eigen::Isometry3d::Identity());
   axis_world.assign(m.desc.joints.size(), Eigen::Vector3d::UnitZ());
   origin_world.assign(m.desc.joints.size(), Eigen::Vector3d::Zero());
+  kinematics_q.setZero(m.dof());
   dynamics_pose.assign(m.desc.links.size(), Eigen::Isometry3d::Identity());
   crba = detail::CompositeRigidBodyWorkspace(m.desc.joints.size());
   rnea = detail::NewtonEulerWorkspace(m.desc.joints.size());
@@ -25,6 +28,8 @@ RobotData::Impl::Impl(const Impl& o)
       link_pose(o.link_pose),
       axis_world(o.axis_world),
       origin_world(o.origin_world),
+      kinematics_q(o.kinematics_q),
+      has_kinematics(o.has_kinematics),
       dynamics_pose(o.dynamics_pose),
       crba(o.crba),
       rnea(o.rnea),
@@ -54,6 +59,13 @@ RobotData::~RobotData() = default;
 
 bool RobotData::isFor(const RobotModel& model) const {
   return impl_ && model.impl_ && impl_->model == model.impl_.get() && impl_->revision == model.impl_->revision;
+}
+
+bool RobotData::hasKinematicsAt(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  const Impl& d = *impl_;
+  if (!d.has_kinematics || q.size() != d.kinematics_q.size()) return false;
+  return std::memcmp(q.data(), d.kinematics_q.data(), sizeof(double) * static_cast<std::size_t>(q.size())) == 0 &&
+         q.allFinite();
 }
 
 }  // namespace surfctl

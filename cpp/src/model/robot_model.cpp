@@ -322,6 +322,8 @@ void RobotModel::forwardKinematics(RobotData& data, const Eigen::Ref<const Eigen
     d.axis_world[j] = T.linear() * joint.axis;
     d.origin_world[j] = T.translation();
   }
+  d.kinematics_q = q;
+  d.has_kinematics = true;
 }
 
 const Eigen::Isometry3d& RobotModel::linkPose(const RobotData& data, int link) const {

@@ -49,6 +49,8 @@ struct RobotData::Impl {
   // Kinematics (world frame), filled by RobotModel::forwardKinematics.
   std::vector<Eigen::Isometry3d> link_pose;
   std::vector<Eigen::Vector3d> axis_world, origin_world;
+  Eigen::VectorXd kinematics_q;    // the q of those kinematics (hasKinematicsAt)
+  bool has_kinematics = false;
 
   // The dynamics' own link poses (massMatrix and inverseDynamics leave the kinematics above
   // alone) and the composite-rigid-body and Newton-Euler algorithms' storage.

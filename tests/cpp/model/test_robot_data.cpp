@@ -3,6 +3,7 @@
 // nothing, and data built before the model changed is detected as stale.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 
@@ -135,11 +136,44 @@ TEST(RobotData, QueriesOnSeveralDataAllocateNothing) {
       model.massMatrix(*d, s.q, M);
       model.gravityTorque(*d, s.q, g);
       model.inverseDynamics(*d, s.q, s.qd, s.qdd, tau);
-      sink.x() += static_cast<double>(d->isFor(model));
+      sink.x() += static_cast<double>(d->isFor(model)) + static_cast<double>(d->hasKinematicsAt(s.q));
     }
   }
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_TRUE(sink.allFinite());
+}
+
+TEST(RobotData, KnowsTheConfigurationOfItsKinematics) {
+  // A caller skips a second forward kinematics only when the q is bit for bit the one the
+  // kinematics were computed at; dynamics queries leave the kinematics (and so this) alone.
+  const RobotModel model = placedPa10();
+  RobotData d(model);
+  const State s;
+  EXPECT_FALSE(d.hasKinematicsAt(s.q));  // nothing computed yet
+  model.forwardKinematics(d, s.q);
+  EXPECT_TRUE(d.hasKinematicsAt(s.q));
+  Eigen::VectorXd other = s.q;
+  other[6] = std::nextafter(other[6], 1.0);
+  EXPECT_FALSE(d.hasKinematicsAt(other));
+  Eigen::VectorXd M(7);
+  Eigen::MatrixXd Mm(7, 7);
+  model.massMatrix(d, other, Mm);
+  model.inverseDynamics(d, other, s.qd, s.qdd, M);
+  EXPECT_TRUE(d.hasKinematicsAt(s.q));
+  Eigen::VectorXd zero = Eigen::VectorXd::Zero(7), minus_zero = zero;
+  minus_zero[2] = -0.0;
+  model.forwardKinematics(d, zero);
+  EXPECT_TRUE(d.hasKinematicsAt(zero));
+  EXPECT_FALSE(d.hasKinematicsAt(minus_zero));  // equal as numbers, not as bits
+  Eigen::VectorXd nan = zero;
+  nan[0] = std::nan("");
+  model.forwardKinematics(d, nan);
+  EXPECT_FALSE(d.hasKinematicsAt(nan));
+  EXPECT_FALSE(d.hasKinematicsAt(Eigen::VectorXd::Zero(6)));  // another size
+  RobotData copy(d);
+  model.forwardKinematics(d, s.q);
+  EXPECT_TRUE(d.hasKinematicsAt(s.q));
+  EXPECT_FALSE(copy.hasKinematicsAt(s.q));  // the copy keeps its own
 }
 
 template <typename F>

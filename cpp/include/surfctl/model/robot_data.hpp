@@ -19,11 +19,14 @@
 //   boundaries (construction, reset); the queries themselves only assert it.
 // - Kinematic reads (linkPose, toolPoint, the Jacobians, joint axes) see the q of the
 //   last forwardKinematics(data, q); dynamics queries take q and leave the kinematics
-//   alone.
+//   alone. `data.hasKinematicsAt(q)` says whether that q is exactly this one, so a caller
+//   that may be handed the same q twice (a task controller and its navigation function in
+//   one period) computes the kinematics once.
 // - One RobotData per thread / per user; a const model can serve any number of them.
 // - Copying a RobotData gives an independent workspace for the same model (allocates).
 //   A moved-from RobotData may only be assigned to or destroyed.
 
+#include <Eigen/Core>
 #include <memory>
 
 namespace surfctl {
@@ -41,6 +44,9 @@ class RobotData {
 
   /// True when this data was built for `model` and the model has not changed since.
   bool isFor(const RobotModel& model) const;
+  /// True when the last RobotModel::forwardKinematics on this data was at exactly `q`
+  /// (bit for bit: −0.0 and 0.0 differ, a NaN never matches). Allocation-free.
+  bool hasKinematicsAt(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
   struct Impl;  ///< opaque: KDL objects stay out of the public header
 
