@@ -264,8 +264,8 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
   TaskDiagnostics& d = diag_;
   d.phase_changed = false;
   d.transition = ModeSwitch::Transition::None;
-  model_->forwardKinematics(data_, q);
-  const Eigen::Vector3d tip = model_->toolPoint(data_);
+  // The navigation function's workspace: its evaluation at this q, next, reuses them.
+  const Eigen::Vector3d tip = model_->toolPoint(dyn_.kinematic().navigation().kinematicsAt(q));
   const BeltState belt_state = tip.allFinite() ? belt_.state(tip) : BeltState{};
   d.h = belt_state.h;
   // Mode B only starts where the belt exists: not over a bounded surface's border margin

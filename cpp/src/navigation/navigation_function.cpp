@@ -129,7 +129,24 @@ const NavigationEvaluation& NavigationFunction::evaluate(NavigationMode mode, co
                                                          const Eigen::Ref<const Eigen::VectorXd>& q_d,
                                                          const Eigen::Ref<const Eigen::VectorXd>& qd_d,
                                                          bool field_only) {
-  return evaluateIn(main_, field_only ? ClearancePass::Near : ClearancePass::WithMinima, mode, q, q_d, qd_d);
+  const bool with_minima = !field_only && minima_policy_ == MinimaPolicy::WithEvaluation;
+  return evaluateIn(main_, with_minima ? ClearancePass::WithMinima : ClearancePass::Near, mode, q, q_d, qd_d);
+}
+
+const NavigationEvaluation& NavigationFunction::completeMinima() {
+  if (main_.clearance.minimaPending()) {
+    main_.clearance.completeMinima(*model_, main_.data);
+    recordClearanceMinimum(main_);
+  }
+  return main_.eval;
+}
+
+const RobotData& NavigationFunction::kinematicsAt(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (!main_.data.hasKinematicsAt(q)) {
+    completeMinima();
+    model_->forwardKinematics(main_.data, q);
+  }
+  return main_.data;
 }
 
 const NavigationEvaluation& NavigationFunction::evaluateNearby(NavigationMode mode,
@@ -148,7 +165,7 @@ const NavigationEvaluation& NavigationFunction::evaluateIn(Workspace& ws, Cleara
   e.violated = NavigationFactor::None;
   e.violated_index = -1;
   n_factors_ = 0;
-  model_->forwardKinematics(ws.data, q);
+  if (!ws.data.hasKinematicsAt(q)) model_->forwardKinematics(ws.data, q);
 
   // Each factor of β in its own file, named after it (docs/architecture.md §2).
   double h = 0.0, gamma = 0.0, dgamma_dt = 0.0;

@@ -21,14 +21,13 @@ void NavigationFunction::obstacleFactors(Workspace& ws, ClearancePass pass) {
       cq.evaluateNearWithMinima(*model_, ws.data, d);  // the log's minima, at evaluateNear's cost
       break;
     case ClearancePass::Near:
-      cq.evaluateNear(*model_, ws.data, d);
+      cq.evaluateNear(*model_, ws.data, d);  // its minima stay pending (completeMinima)
       break;
     case ClearancePass::AroundLast:
       cq.evaluateAround(*model_, ws.data, d, main_.clearance);
       break;
   }
-  e.min_clearance = cq.minValue();
-  e.min_clearance_pair = cq.argmin();
+  recordClearanceMinimum(ws);
   e.beta_obstacle_min = 1.0;
   e.beta_obstacle_argmin = -1;
   // Only the pairs below d have a factor other than 1; nearPair() lists them in index
@@ -44,6 +43,11 @@ void NavigationFunction::obstacleFactors(Workspace& ws, ClearancePass pass) {
       e.beta_obstacle_argmin = k;
     }
   }
+}
+
+void NavigationFunction::recordClearanceMinimum(Workspace& ws) const {
+  ws.eval.min_clearance = ws.clearance.minValue();
+  ws.eval.min_clearance_pair = ws.clearance.argmin();
 }
 
 double NavigationFunction::obstacleFactor(int k) const {

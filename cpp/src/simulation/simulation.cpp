@@ -78,6 +78,7 @@ Simulation::Simulation(std::shared_ptr<const RobotModel> model, const Scene& sce
     control.contact_damping = options_.ode.damping;
   }
   controller_ = std::make_unique<SurfaceTaskController>(model_, scene_, belt, task, control);
+  controller_->setClearanceMinimaOnDemand(true);  // the log's minima: monitor(), outside the timed step
   plant_ = makePlant(q0);
   const double T = options_.ode.period;
   max_steps_ = options_.max_steps;
@@ -166,6 +167,7 @@ bool Simulation::step() {
   p.t = time();
   sense(p.t);
   p.diag = &control(p.t, p.controller_us);
+  if (plant_->modelsContact()) readToolPoint();
   monitor(p);
   actuate(p);
   logRow(p);
@@ -179,11 +181,11 @@ void Simulation::sense(double t) {
   applySensorFaults(t);
 }
 
-// The plant's truth (the tool point once: the force, the monitor and the log use it).
+// The plant's truth. The tool point once: the monitor and the log use it, and without
+// contact physics the force too; with it, readToolPoint() finds it after the control step.
 void Simulation::readPlant() {
   q_true_ = plant_->q();
   qd_true_ = plant_->qd();
-  tool_true_ = toolPointAt(q_true_);
   if (plant_->modelsContact()) {
     const ForceSensorReading& s = plant_->forceSensor();
     force_true_ = s.force_true;
@@ -193,12 +195,20 @@ void Simulation::readPlant() {
   } else {
     // Without contact physics the force is that of the same spring the ODE plant
     // models, K_e times the penetration, along −N.
+    tool_true_ = toolPointAt(q_true_);
     const BeltState bs = controller_->belt().state(tool_true_);
     penetration_ = bs.penetration;
     normal_force_ = bs.penetration > 0.0 ? options_.ode.stiffness * bs.penetration : 0.0;
     force_true_ = -normal_force_ * bs.projection.normal;
     force_ = force_true_;
   }
+}
+
+// The tool point at the true q: from the controller's kinematics when its evaluation was at
+// exactly that q (no noise on q), instead of a second forward kinematics.
+void Simulation::readToolPoint() {
+  const RobotData& k = controller_->kinematic().navigation().kinematics();
+  tool_true_ = k.hasKinematicsAt(q_true_) ? model_->toolPoint(k) : toolPointAt(q_true_);
 }
 
 // What the controller reads: the truth, with the sensor faults when there are any.

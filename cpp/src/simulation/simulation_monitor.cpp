@@ -37,8 +37,9 @@ void Simulation::monitor(Period& p) {
   const bool q_noisy = options_.faults.sensor.q_noise_std > 0.0;
   monitorForce(*p.diag, q_noisy ? toolPointAt(q_) : tool_true_);
 
-  // The truth for the log and the limit checks.
-  const NavigationEvaluation& nav = controller_->navigation();
+  // The truth for the log and the limit checks (the controller's evaluation leaves the
+  // clearances' minima to this stage: Simulation's constructor sets them on demand).
+  const NavigationEvaluation& nav = controller_->completeClearanceMinima();
   p.clearances = &controller_->kinematic().navigation().clearances();
   p.min_clearance = nav.min_clearance;
   p.min_clearance_pair = nav.min_clearance_pair;

@@ -340,6 +340,66 @@ TEST(NavigationFunction, NearbyEvaluationIsTheFieldAndLeavesTheLastOneAlone) {
   EXPECT_GT(with_obstacle_factors, 10);  // the obstacles shape the field in enough of them
 }
 
+TEST(NavigationFunction, MinimaOnDemandAndSharedKinematicsChangeNothing) {
+  // A task controller's loop: kinematicsAt(q) for the tool point, then evaluate at q, π1's
+  // shifted point, then completeMinima() in the log stage. Against a navigation function
+  // under the default policy: the field, the evaluation's every logged value and the
+  // clearances bit for bit, and the kinematics computed once per q.
+  RobotModel model = placedPa10();
+  std::mt19937 rng(37);
+  std::normal_distribution<double> n(0.0, 1.0);
+  int beyond_the_influence = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const Eigen::VectorXd q0 = test::randomConfiguration(model, rng, 0.08);
+    std::shared_ptr<const Surface> surface = surfaceAtLevel(model, q0, kDelta, rng);
+    const Scene scene = obstacleScene(model, surface);
+    NavigationFunction lazy(model, scene, BeltZone(*surface, kDelta, kEpsD, kTip));
+    NavigationFunction oracle(model, scene, BeltZone(*surface, kDelta, kEpsD, kTip));
+    lazy.setMinimaPolicy(NavigationFunction::MinimaPolicy::OnDemand);
+    const NavigationMode mode = trial % 2 == 0 ? NavigationMode::A : NavigationMode::B;
+    Eigen::VectorXd q_d = q0, qd_d(7), dir(7);
+    for (int i = 0; i < 7; ++i) {
+      q_d[i] += 0.3 * n(rng);
+      qd_d[i] = 0.3 * n(rng);
+      dir[i] = n(rng);
+    }
+    dir *= 2e-3 / dir.norm();
+    for (int step = 0; step < 10; ++step) {
+      const Eigen::VectorXd q = q0 + step * dir;
+      const RobotData& k = lazy.kinematicsAt(q);
+      EXPECT_TRUE(k.hasKinematicsAt(q));
+      const Eigen::Vector3d tip = model.toolPoint(k);
+      const NavigationEvaluation& e = lazy.evaluate(mode, q, q_d, qd_d);
+      EXPECT_EQ(model.toolPoint(lazy.kinematics()), tip);
+      const NavigationEvaluation& o = oracle.evaluate(mode, q, q_d, qd_d);
+      ASSERT_EQ(e.valid, o.valid);
+      EXPECT_EQ(e.V, o.V) << "trial " << trial << ", step " << step;
+      EXPECT_TRUE(e.grad == o.grad);
+      EXPECT_EQ(e.dV_dt, o.dV_dt);
+      EXPECT_EQ(e.beta_obstacle_min, o.beta_obstacle_min);
+      if (step % 3 != 2) lazy.evaluateNearby(mode, q + 1e-6 * dir, q_d, qd_d);
+      for (ClearanceKind kind : {ClearanceKind::BodyObstacle, ClearanceKind::BodySurface}) {
+        const double m = oracle.clearances().minima().of(kind);
+        if (std::isfinite(m) && m > lazy.params().obstacle_influence) ++beyond_the_influence;  // the completion's work
+      }
+      // Every third step leaves the completion to the next kinematicsAt(), which must do it
+      // before it moves the kinematics.
+      if (step % 3 == 1) continue;
+      const NavigationEvaluation& c = lazy.completeMinima();
+      EXPECT_EQ(c.min_clearance, o.min_clearance) << "trial " << trial << ", step " << step;
+      EXPECT_EQ(c.min_clearance_pair, o.min_clearance_pair);
+      for (ClearanceKind kind : {ClearanceKind::BodyObstacle, ClearanceKind::BodySurface, ClearanceKind::TipRegion,
+                                 ClearanceKind::TipObstacle}) {
+        EXPECT_EQ(lazy.clearances().minima().of(kind), oracle.clearances().minima().of(kind));
+      }
+      for (int i = 0; i < oracle.clearances().size(); ++i) {
+        EXPECT_EQ(lazy.clearances().value(i), oracle.clearances().value(i));
+      }
+    }
+  }
+  EXPECT_GT(beyond_the_influence, 20);
+}
+
 TEST(NavigationFunction, EvaluateAndControlAllocateNothing) {
   if (!test::AllocationCounter::available()) GTEST_SKIP();
   RobotModel model = placedPa10();
@@ -352,8 +412,12 @@ TEST(NavigationFunction, EvaluateAndControlAllocateNothing) {
   Eigen::VectorXd f(7);
   test::AllocationCounter counter;
   for (int k = 0; k < 3; ++k) {
+    ctrl.navigation().setMinimaPolicy(k == 1 ? NavigationFunction::MinimaPolicy::OnDemand
+                                             : NavigationFunction::MinimaPolicy::WithEvaluation);
+    ctrl.navigation().kinematicsAt(q);
     ctrl.compute(NavigationMode::A, q, q_d, qd_d);
     ctrl.fieldNearby(NavigationMode::A, q_near, q_d, qd_d, f);
+    ctrl.navigation().completeMinima();
     ctrl.compute(NavigationMode::B, q, q_d, qd_d);
     ctrl.fieldNearby(NavigationMode::B, q_near, q_d, qd_d, f);
   }

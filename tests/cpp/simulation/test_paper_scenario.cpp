@@ -7,6 +7,7 @@
 #include <cstring>
 #include <random>
 
+#include "surfctl/geometry/clearance_query.hpp"
 #include "surfctl/scenario/paper_scenario.hpp"
 #include "alloc_counter.hpp"
 #include "test_support.hpp"
@@ -185,6 +186,37 @@ TEST(PaperScenario, ControlAndPlantStepsAllocateNothing) {
   for (int k = 0; k < 400; ++k) ASSERT_TRUE(sim.step());
   EXPECT_EQ(track_counter.count(), 0u);
   EXPECT_GT(sim.controller().diagnostics().path_progress, 0.0);
+}
+
+TEST(PaperScenario, TheLogsToolPointAndClearancesAreThoseOfTheTrueState) {
+  // The log's tool point comes from the controller's kinematics and its clearance minima
+  // are completed after the timed control step (NavigationFunction::MinimaPolicy::OnDemand).
+  // Oracle: forward kinematics and a full ClearanceQuery::evaluate at every logged q, with
+  // the navigation function's influence distance as its cutoff, through the approach, the
+  // landing and the first of the stabilization.
+  const PaperScenario& s = paper();
+  Simulation sim(s.model, s.scene, s.belt, s.plan, s.params, s.options, s.q0);
+  for (int k = 0; k < 1400 && sim.step(); ++k) {
+  }
+  const SimulationLog& log = sim.log();
+  ASSERT_GE(sim.contactStep(), 0);
+  ClearanceQuery full(s.model, s.scene);
+  RobotData data(s.model);
+  const double cutoff = s.params.kinematic.navigation.obstacle_influence;
+  int surface_beyond_cutoff = 0;
+  for (int k = 0; k < log.size; ++k) {
+    s.model.forwardKinematics(data, log.q.col(k));
+    EXPECT_TRUE(log.tool.col(k) == s.model.toolPoint(data)) << "row " << k;
+    full.evaluate(s.model, data, cutoff);
+    const ClearanceMinima m = full.minima();
+    EXPECT_EQ(log.min_clearance[k], full.minValue()) << "row " << k;
+    EXPECT_EQ(log.min_clearance_pair[k], full.argmin()) << "row " << k;
+    EXPECT_EQ(log.min_obstacle_clearance[k], std::min(m.body_obstacle, m.tip_obstacle)) << "row " << k;
+    EXPECT_EQ(log.min_surface_clearance[k], m.body_surface) << "row " << k;
+    EXPECT_EQ(log.min_region_clearance[k], m.tip_region) << "row " << k;
+    if (m.body_surface > cutoff) ++surface_beyond_cutoff;
+  }
+  EXPECT_GT(surface_beyond_cutoff, 100);  // minima the control step's own pass would not find
 }
 
 TEST(PaperScenario, RunsAreDeterministic) {

@@ -111,6 +111,15 @@ class SurfaceTaskController {
   const DynamicController& dynamic() const { return dyn_; }
   const KinematicController& kinematic() const { return dyn_.kinematic(); }
   const NavigationEvaluation& navigation() const { return dyn_.kinematic().navigation().last(); }
+  /// The navigation function's clearance minima (NavigationFunction::MinimaPolicy): with each
+  /// step (the default), or on demand, for a loop that logs them outside the timed step and
+  /// calls completeClearanceMinima() before it reads navigation() or the clearances.
+  void setClearanceMinimaOnDemand(bool on_demand) {
+    dyn_.kinematic().navigation().setMinimaPolicy(on_demand ? NavigationFunction::MinimaPolicy::OnDemand
+                                                            : NavigationFunction::MinimaPolicy::WithEvaluation);
+  }
+  /// NavigationFunction::completeMinima of the last step's evaluation. Allocation-free.
+  const NavigationEvaluation& completeClearanceMinima() { return dyn_.kinematic().navigation().completeMinima(); }
   const KinematicOutput& kinematicOutput() const { return dyn_.kinematic().last(); }
   const TaskPlan& task() const { return task_; }
   const BeltZone& belt() const { return belt_; }

@@ -120,9 +120,29 @@ class NavigationFunction {
                                              const Eigen::Ref<const Eigen::VectorXd>& q_d,
                                              const Eigen::Ref<const Eigen::VectorXd>& qd_d);
 
+  /// When evaluate() (without field_only) finds the clearances' minima — min_clearance, its
+  /// pair, clearances().minima(), the values a log reports beyond the influence distance:
+  /// with the evaluation (the default), or on demand: evaluate() then finds only what the
+  /// field needs (evaluate(…, true)'s cost) and completeMinima() the rest, so a loop that
+  /// logs them pays for them outside its control step. Set-up only.
+  enum class MinimaPolicy { WithEvaluation, OnDemand };
+  void setMinimaPolicy(MinimaPolicy policy) { minima_policy_ = policy; }
+  MinimaPolicy minimaPolicy() const { return minima_policy_; }
+  /// After an evaluate() that left the minima out (OnDemand, or field_only): last() and
+  /// clearances() become what evaluate() without field_only gives under WithEvaluation, bit
+  /// for bit (the field's values were already). Nothing to do when they are complete (a
+  /// second call; WithEvaluation without field_only). Allocation-free.
+  const NavigationEvaluation& completeMinima();
+  /// The forward kinematics at q in evaluate()'s workspace (computed unless they are at
+  /// exactly this q already), so a caller that needs them before evaluate(…, q, …) — a task
+  /// controller's tool point — and the evaluation share one computation. Completes pending
+  /// minima first: they belong to the kinematics they were evaluated at. Allocation-free.
+  const RobotData& kinematicsAt(const Eigen::Ref<const Eigen::VectorXd>& q);
+
   const NavigationEvaluation& last() const { return main_.eval; }
-  /// The forward kinematics of the last evaluate()'s q (read-only: a caller needing the tool
-  /// Jacobian or point at that q reads them here instead of computing them again).
+  /// The forward kinematics of the last evaluate()'s q, or of a kinematicsAt() since
+  /// (read-only: a caller needing the tool Jacobian or point at that q reads them here
+  /// instead of computing them again; RobotData::hasKinematicsAt says which q).
   const RobotData& kinematics() const { return main_.data; }
   const NavigationParams& params() const { return params_; }
   const ClearanceQuery& clearances() const { return main_.clearance; }
@@ -151,6 +171,7 @@ class NavigationFunction {
   /// How an evaluation finds its clearances: with the log's minima, the near pairs only,
   /// or the near pairs with main_'s last evaluation as the broad phase.
   enum class ClearancePass { WithMinima, Near, AroundLast };
+  void recordClearanceMinimum(Workspace& ws) const;
 
   const NavigationEvaluation& evaluateIn(Workspace& ws, ClearancePass pass, NavigationMode mode,
                                          const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -174,6 +195,7 @@ class NavigationFunction {
 
   std::shared_ptr<const RobotModel> model_;
   Workspace main_, probe_;
+  MinimaPolicy minima_policy_ = MinimaPolicy::WithEvaluation;
   std::optional<BeltZone> belt_;
   NavigationParams params_;
   Eigen::VectorXd q0_;

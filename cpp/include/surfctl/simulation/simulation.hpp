@@ -171,6 +171,7 @@ class Simulation {
   void logRow(const Period& p);                 // one log row every log_every steps
 
   void readPlant();
+  void readToolPoint();
   void applySensorFaults(double t);
   void monitorForce(const TaskDiagnostics& diag, const Eigen::Vector3d& tool_point);
   void checkEvents(const Period& p);
