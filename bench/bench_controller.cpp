@@ -1,8 +1,11 @@
 // The control step on the paper's scenario (makePaperScenario): the navigation
 // function (mode A far from the goal; mode B on the surface with a moving destination),
-// the kinematic controller, the dynamic controller (everything one period does: three
-// field evaluations, the dynamics, J_vᵀF), and one whole Simulation step with the ODE
-// plant in contact. Use --benchmark_repetitions for medians; bench/README.md has numbers.
+// the kinematic controller, the dynamic controller (everything one period does: the
+// nominal and π1's shifted field evaluation, the contact-speed bound, the dynamics, J_vᵀF),
+// and one whole Simulation step with the ODE plant in contact. Each loop alternates between
+// two configurations 1e-9 rad apart: at one repeated q the navigation function would reuse its
+// kinematics (RobotData::hasKinematicsAt) and the timing would leave them out. Use
+// --benchmark_repetitions for medians; bench/README.md has numbers.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -21,6 +24,18 @@ const PaperScenario& paper() {
   return s;
 }
 
+// Two configurations 1e-9 rad apart, taken in turn, so that every evaluation computes its
+// kinematics as a control loop's does.
+struct Alternating {
+  Eigen::VectorXd a, b;
+  bool odd = false;
+  explicit Alternating(const Eigen::VectorXd& q) : a(q), b(q) { b[0] += 1e-9; }
+  const Eigen::VectorXd& next() {
+    odd = !odd;
+    return odd ? b : a;
+  }
+};
+
 // A point in the middle of the tracked path: q on the reference, moving.
 struct TrackingState {
   Eigen::VectorXd q_d, qd_d, qdd_d, q, qd;
@@ -36,7 +51,8 @@ void BM_NavigationModeA(benchmark::State& state) {
   const PaperScenario& s = paper();
   NavigationFunction nav(s.model, s.scene, s.belt, s.params.kinematic.navigation);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
-  for (auto _ : state) benchmark::DoNotOptimize(nav.evaluate(NavigationMode::A, s.q0, s.plan.q_target, zero).V);
+  Alternating q(s.q0);
+  for (auto _ : state) benchmark::DoNotOptimize(nav.evaluate(NavigationMode::A, q.next(), s.plan.q_target, zero).V);
 }
 BENCHMARK(BM_NavigationModeA);
 
@@ -44,7 +60,8 @@ void BM_NavigationModeBMovingTarget(benchmark::State& state) {
   const PaperScenario& s = paper();
   NavigationFunction nav(s.model, s.scene, s.belt, s.params.kinematic.navigation);
   const TrackingState x(s);
-  for (auto _ : state) benchmark::DoNotOptimize(nav.evaluate(NavigationMode::B, x.q, x.q_d, x.qd_d).V);
+  Alternating q(x.q);
+  for (auto _ : state) benchmark::DoNotOptimize(nav.evaluate(NavigationMode::B, q.next(), x.q_d, x.qd_d).V);
 }
 BENCHMARK(BM_NavigationModeBMovingTarget);
 
@@ -52,7 +69,8 @@ void BM_KinematicControllerStep(benchmark::State& state) {
   const PaperScenario& s = paper();
   KinematicController ctrl(s.model, s.scene, s.belt, s.params.kinematic);
   const TrackingState x(s);
-  for (auto _ : state) benchmark::DoNotOptimize(ctrl.compute(NavigationMode::B, x.q, x.q_d, x.qd_d).qd_cmd.data());
+  Alternating q(x.q);
+  for (auto _ : state) benchmark::DoNotOptimize(ctrl.compute(NavigationMode::B, q.next(), x.q_d, x.qd_d).qd_cmd.data());
 }
 BENCHMARK(BM_KinematicControllerStep);
 
@@ -62,8 +80,9 @@ void BM_DynamicControllerStep(benchmark::State& state) {
   const TrackingState x(s);
   Eigen::VectorXd tau(7);
   const Eigen::Vector3d force(0.0, 2.0, 0.0);
+  Alternating q(x.q);
   for (auto _ : state) {
-    ctrl.step(NavigationMode::B, x.q, x.qd, x.q_d, x.qd_d, x.qdd_d, force, tau);
+    ctrl.step(NavigationMode::B, q.next(), x.qd, x.q_d, x.qd_d, x.qdd_d, force, tau);
     benchmark::DoNotOptimize(tau.data());
   }
 }
@@ -79,9 +98,11 @@ void BM_DynamicControllerStepDistribution(benchmark::State& state) {
   const Eigen::Vector3d force(0.0, 2.0, 0.0);
   std::vector<double> us;
   us.reserve(static_cast<std::size_t>(state.max_iterations));
+  Alternating q(x.q);
   for (auto _ : state) {
+    const Eigen::VectorXd& qk = q.next();
     const auto t0 = std::chrono::steady_clock::now();
-    ctrl.step(NavigationMode::B, x.q, x.qd, x.q_d, x.qd_d, x.qdd_d, force, tau);
+    ctrl.step(NavigationMode::B, qk, x.qd, x.q_d, x.qd_d, x.qdd_d, force, tau);
     benchmark::DoNotOptimize(tau.data());
     const auto t1 = std::chrono::steady_clock::now();
     us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
