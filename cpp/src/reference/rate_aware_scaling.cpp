@@ -39,6 +39,7 @@ RateAwareScaling::RateAwareScaling(const JointTrajectory& q_of_u, const Eigen::V
   q_.resize(n);
   q1_.resize(n);
   q2_.resize(n);
+  x_.resize(n);
   end_ = q_of_u.endTime();
   const int intervals = (q_of_u.sampleCount() - 1) * sub;
   knots_.resize(static_cast<std::size_t>(intervals) + 1);
@@ -66,24 +67,24 @@ RateAwareScaling::RateAwareScaling(const JointTrajectory& q_of_u, const Eigen::V
 }
 
 void RateAwareScaling::rateAndDerivative(double u, double& r, double& dr) const {
-  q_of_u_.sample(std::min(std::max(u, 0.0), end_), q_, q1_, q2_);
-  // Scaled by the largest |x_i| so that the powers neither overflow nor underflow.
-  const Eigen::ArrayXd x = q1_.array() / budget_.array();
-  const double m = x.abs().maxCoeff();
-  double p = 0.0, dp = 0.0;  // the p-norm and its derivative
-  if (m > 0.0) {
-    p = m * std::pow((x / m).pow(static_cast<double>(kNorm)).sum(), 1.0 / kNorm);
-    dp = ((x / p).pow(static_cast<double>(kNorm - 1)) * (q2_.array() / budget_.array())).sum();  // Σ (x_i/p)^(p−1) x_i'
-  }
+  const double p = needNorm(u);
+  double dp = 0.0;  // its derivative: Σ (x_i/p)^(p−1) x_i'
+  if (p > 0.0) dp = ((x_ / p).pow(static_cast<double>(kNorm - 1)) * (q2_.array() / budget_.array())).sum();
   r = std::hypot(p, floor_);
   dr = r > 0.0 ? p * dp / r : 0.0;
 }
 
-double RateAwareScaling::rate(double u) const {
-  double r, dr;
-  rateAndDerivative(u, r, dr);
-  return r;
+double RateAwareScaling::needNorm(double u) const {
+  q_of_u_.sample(std::min(std::max(u, 0.0), end_), q_, q1_, q2_);
+  x_ = q1_.array() / budget_.array();
+  // Scaled by the largest |x_i| so that the powers neither overflow nor underflow.
+  const double m = x_.abs().maxCoeff();
+  return m > 0.0 ? m * std::pow((x_ / m).pow(static_cast<double>(kNorm)).sum(), 1.0 / kNorm) : 0.0;
 }
+
+// r alone (the integrals and the inversion of the set-up need no derivative, and its powers
+// are half of the cost): the same operations as rateAndDerivative's r, so the same bits.
+double RateAwareScaling::rate(double u) const { return std::hypot(needNorm(u), floor_); }
 
 double RateAwareScaling::rateDerivative(double u) const {
   double r, dr;

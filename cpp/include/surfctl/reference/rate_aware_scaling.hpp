@@ -68,6 +68,7 @@ class RateAwareScaling {
 
  private:
   void rateAndDerivative(double u, double& r, double& dr) const;
+  double needNorm(double u) const;  // the p-norm of q'(u)/b, leaving x_ = q'/b and q2_ = q''(u)
   double integral(double a, double b) const;  ///< ∫ₐᵇ r, 3-point Gauss–Legendre
 
   JointTrajectory q_of_u_;
@@ -78,6 +79,7 @@ class RateAwareScaling {
   double length_ = 0.0;
   double floor_ = 0.0;          ///< f
   mutable Eigen::VectorXd q_, q1_, q2_;  // scratch
+  mutable Eigen::ArrayXd x_;
 };
 
 }  // namespace surfctl
