@@ -132,11 +132,9 @@ BeltLevel BeltZone::level(const Eigen::Vector3d& p) const {
   return l;
 }
 
-double BeltZone::h(const Eigen::Vector3d& p) const {
-  return surface_->distance(p).signed_distance - tip_radius_ + delta_ + eps_d_;
-}
+double BeltZone::h(const Eigen::Vector3d& p) const { return level(p).h; }
 
-Eigen::Vector3d BeltZone::hGradient(const Eigen::Vector3d& p) const { return surface_->distance(p).gradient; }
+Eigen::Vector3d BeltZone::hGradient(const Eigen::Vector3d& p) const { return level(p).grad_h; }
 
 BeltRegion BeltZone::regionOf(double h) const {
   if (h < 0.0) return BeltRegion::Inside;

@@ -240,9 +240,7 @@ void ClearanceQuery::evaluateNear(const RobotModel& model, const RobotData& data
       const int count = sphere_pair_count_[static_cast<std::size_t>(s)];
       bool have_position = false;
       for (int i = first; i < first + count; ++i) {
-        const ClearancePair& pr = pairs_[static_cast<std::size_t>(i)];
-        const std::size_t target = pr.kind == ClearanceKind::BodySurface ? n_targets - 1
-                                                                          : static_cast<std::size_t>(pr.other);
+        const std::size_t target = targetOf(i);
         if (far[target]) {
           if (!cleared[target]) leaveOut(i);
           continue;
@@ -359,10 +357,7 @@ void ClearanceQuery::completeMinima(const RobotModel& model, const RobotData& da
         const int first = sphere_first_pair_[static_cast<std::size_t>(s)];
         const int count = sphere_pair_count_[static_cast<std::size_t>(s)];
         for (int i = first; i < first + count; ++i) {
-          const ClearancePair& pr = pairs_[static_cast<std::size_t>(i)];
-          if (surface != (pr.kind == ClearanceKind::BodySurface) || (!surface && pr.other != static_cast<int>(t))) {
-            continue;
-          }
+          if (targetOf(i) != t) continue;
           const BodySphere& b = scene_.body_spheres[static_cast<std::size_t>(s)];
           sphere_world_[static_cast<std::size_t>(s)] = model.pointPosition(data, b.link, b.center);
           evaluatePair(model, data, i, sphere_world_[static_cast<std::size_t>(s)], cutoff, best);

@@ -196,9 +196,10 @@ Eigen::Vector3d Ellipsoid::normalAt(double s1, double s2) const {
 
 bool Ellipsoid::poleAt(double, double s2) const { return std::abs(s2) >= M_PI / 2.0 - kPoleTolerance; }
 
-void Ellipsoid::closestLocal(const Eigen::Vector3d& p, Eigen::Vector3d& q, Eigen::Vector3d& x_local,
-                             double& dist) const {
-  q = rotation_.transpose() * (p - center_);
+Ellipsoid::Closest Ellipsoid::closest(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d q = rotation_.transpose() * (p - center_);
+  Closest c;
+  Eigen::Vector3d& x_local = c.x_local;
 
   // Reflect into the first octant with the axes sorted; mirror back afterwards.
   // A zero coordinate maps to the positive side, which fixes the tie-breaks.
@@ -214,45 +215,37 @@ void Ellipsoid::closestLocal(const Eigen::Vector3d& p, Eigen::Vector3d& q, Eigen
     diff[k] = y[k] - x[k];
     diff_max = std::max(diff_max, std::abs(diff[k]));
   }
-  dist = 0.0;
+  double dist = 0.0;
   if (diff_max > 0.0) {
     // Scaled, so that neither 1e200 m nor 1e-200 m over- or underflows when squared.
     double sum = 0.0;
     for (int k = 0; k < 3; ++k) sum += (diff[k] / diff_max) * (diff[k] / diff_max);
     dist = diff_max * std::sqrt(sum);
   }
+  const bool inside = q.cwiseQuotient(semi_axes_).squaredNorm() < 1.0;
+  c.scaled = x_local.cwiseQuotient(semi_axes_);
+  c.distance.signed_distance = inside ? -dist : dist;
+  c.distance.gradient = rotation_ * c.scaled.cwiseQuotient(semi_axes_).normalized();
+  return c;
 }
 
 Projection Ellipsoid::projectPoint(const Eigen::Vector3d& p) const {
-  Eigen::Vector3d q, x_local;
-  double dist;
-  closestLocal(p, q, x_local, dist);
-  const bool inside = q.cwiseQuotient(semi_axes_).squaredNorm() < 1.0;
-  const Eigen::Vector3d scaled = x_local.cwiseQuotient(semi_axes_);  // (cos s2 cos s1, cos s2 sin s1, sin s2)
+  const Closest c = closest(p);
+  const Eigen::Vector3d& scaled = c.scaled;  // (cos s2 cos s1, cos s2 sin s1, sin s2)
   const double rho = std::sqrt(scaled[0] * scaled[0] + scaled[1] * scaled[1]);  // ≤ 1: no overflow
 
   Projection out;
   out.params[0] = rho > 0.0 ? detail::wrapAngle(std::atan2(scaled[1], scaled[0])) : 0.0;
   out.params[1] = std::atan2(scaled[2], rho);
-  out.point = center_ + rotation_ * x_local;
-  out.normal = rotation_ * scaled.cwiseQuotient(semi_axes_).normalized();
-  out.signed_distance = inside ? -dist : dist;
+  out.point = center_ + rotation_ * c.x_local;
+  out.normal = c.distance.gradient;
+  out.signed_distance = c.distance.signed_distance;
   out.gradient = out.normal;
   return out;
 }
 
-SurfaceDistance Ellipsoid::distanceAt(const Eigen::Vector3d& p) const {
-  // projectPoint() without the parameters' two atan2 (a third of its cost).
-  Eigen::Vector3d q, x_local;
-  double dist;
-  closestLocal(p, q, x_local, dist);
-  const bool inside = q.cwiseQuotient(semi_axes_).squaredNorm() < 1.0;
-  const Eigen::Vector3d scaled = x_local.cwiseQuotient(semi_axes_);
-  SurfaceDistance out;
-  out.signed_distance = inside ? -dist : dist;
-  out.gradient = rotation_ * scaled.cwiseQuotient(semi_axes_).normalized();
-  return out;
-}
+// projectPoint() without the parameters' two atan2 (a third of its cost).
+SurfaceDistance Ellipsoid::distanceAt(const Eigen::Vector3d& p) const { return closest(p).distance; }
 
 double Ellipsoid::signedDistanceLowerBound(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d local = rotation_.transpose() * (p - center_);

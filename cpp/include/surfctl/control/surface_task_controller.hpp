@@ -142,7 +142,7 @@ class SurfaceTaskController {
   double workRegionReach();
 
   std::shared_ptr<const RobotModel> model_;
-  RobotData data_;  // for the tip's belt level
+  RobotData data_;  // set-up's tool points and the force loop's kinematics (the step's own come from dyn_)
   BeltZone belt_;
   TaskPlan task_;
   DynamicController dyn_;

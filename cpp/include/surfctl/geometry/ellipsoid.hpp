@@ -63,8 +63,13 @@ class Ellipsoid final : public Surface {
   SurfaceDistance distanceAt(const Eigen::Vector3d& p) const override;
 
  private:
-  /// The closest point in the ellipsoid frame (x_local) to p (q in that frame), and |p − x|.
-  void closestLocal(const Eigen::Vector3d& p, Eigen::Vector3d& q, Eigen::Vector3d& x_local, double& dist) const;
+  /// The closest point to p in the ellipsoid frame, it divided by the semi-axes (the unit
+  /// sphere's point of its parameters), and σ(p), ∇σ(p): what projectPoint() and distanceAt() share.
+  struct Closest {
+    Eigen::Vector3d x_local, scaled;
+    SurfaceDistance distance;
+  };
+  Closest closest(const Eigen::Vector3d& p) const;
 
   Eigen::Vector3d center_;
   Eigen::Vector3d semi_axes_;

@@ -127,7 +127,6 @@ class NavigationFunction {
   /// logs them pays for them outside its control step. Set-up only.
   enum class MinimaPolicy { WithEvaluation, OnDemand };
   void setMinimaPolicy(MinimaPolicy policy) { minima_policy_ = policy; }
-  MinimaPolicy minimaPolicy() const { return minima_policy_; }
   /// After an evaluate() that left the minima out (OnDemand, or field_only): last() and
   /// clearances() become what evaluate() without field_only gives under WithEvaluation, bit
   /// for bit (the field's values were already). Nothing to do when they are complete (a
