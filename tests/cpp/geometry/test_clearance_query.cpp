@@ -110,6 +110,13 @@ TEST(ClearanceQuery, GradientsMatchFiniteDifferences) {
 }
 
 /// Two clearance queries on the paper's model and scene, to compare two ways of evaluating.
+/// A step of the given length (rad) in a random direction of the 7 joints, drawn from n.
+Eigen::VectorXd randomStep(std::mt19937& rng, std::normal_distribution<double>& n, double length) {
+  Eigen::VectorXd dir(7);
+  for (int j = 0; j < 7; ++j) dir[j] = n(rng);
+  return dir * (length / dir.norm());
+}
+
 struct TwoPaperQueries {
   RobotModel model = buildRobotModel(test::paperSpec());
   Scene scene = paperScene(model);
@@ -197,9 +204,7 @@ TEST(ClearanceQuery, MinimaCompletedLaterAreTheNearPassWithMinima) {
   int completed_pairs = 0;
   for (int path = 0; path < 8; ++path) {
     const Eigen::VectorXd q0 = test::randomConfiguration(q.model, rng, 0.1);
-    Eigen::VectorXd dir(7);
-    for (int j = 0; j < 7; ++j) dir[j] = n(rng);
-    dir *= 2e-3 / dir.norm();
+    const Eigen::VectorXd dir = randomStep(rng, n, 2e-3);
     for (int step = 0; step < 40; ++step) {
       const double cutoff = path % 2 == 0 ? 0.08 : 0.02;
       const Eigen::VectorXd qk = q0 + step * dir;
@@ -255,9 +260,7 @@ TEST(ClearanceQuery, NearAlongAMotionKeepsTheFullEvaluationsValues) {
   int near_pairs = 0;
   for (int path = 0; path < 12; ++path) {
     const Eigen::VectorXd q0 = test::randomConfiguration(q.model, rng, 0.1);
-    Eigen::VectorXd dir(7);
-    for (int j = 0; j < 7; ++j) dir[j] = n(rng);
-    dir *= (path % 3 == 0 ? 1e-4 : 3e-3) / dir.norm();  // rad per step: tracking, and a fast approach
+    const Eigen::VectorXd dir = randomStep(rng, n, path % 3 == 0 ? 1e-4 : 3e-3);  // rad: tracking, a fast approach
     for (int step = 0; step < 150; ++step) {
       q.model.forwardKinematics(q.data, q0 + step * dir);
       full.evaluate(q.model, q.data, 0.08);

@@ -291,6 +291,24 @@ TEST(ModeSwitch, EntersOnceAndReportsLeaving) {
   EXPECT_EQ(sw.switchesToA(), 1);
 }
 
+/// A trial at q: a surface whose belt level at the tool is δ, the paper's obstacles, a
+/// destination and its velocity drawn around q, and a direction (in that order from rng, n).
+struct TrialNearTheBelt {
+  std::shared_ptr<const Surface> surface;
+  Scene scene;
+  Eigen::VectorXd q_d, qd_d, dir;
+  TrialNearTheBelt(const RobotModel& model, const Eigen::VectorXd& q, std::mt19937& rng,
+                   std::normal_distribution<double>& n)
+      : surface(surfaceAtLevel(model, q, kDelta, rng)), scene(obstacleScene(model, surface)), q_d(q), qd_d(7), dir(7) {
+    for (int i = 0; i < 7; ++i) {
+      q_d[i] += 0.3 * n(rng);
+      qd_d[i] = 0.3 * n(rng);
+      dir[i] = n(rng);
+    }
+  }
+  BeltZone belt() const { return BeltZone(*surface, kDelta, kEpsD, kTip); }
+};
+
 TEST(NavigationFunction, NearbyEvaluationIsTheFieldAndLeavesTheLastOneAlone) {
   // evaluateNearby (π1's shifted points) against a second navigation function's
   // evaluate(…, field_only = true) at the same point: the field bit for bit, in both modes,
@@ -302,17 +320,11 @@ TEST(NavigationFunction, NearbyEvaluationIsTheFieldAndLeavesTheLastOneAlone) {
   int compared = 0, with_obstacle_factors = 0;
   for (int trial = 0; trial < 80; ++trial) {
     const Eigen::VectorXd q = test::randomConfiguration(model, rng, 0.08);
-    std::shared_ptr<const Surface> surface = surfaceAtLevel(model, q, kDelta, rng);
-    const Scene scene = obstacleScene(model, surface);
-    NavigationFunction nav(model, scene, BeltZone(*surface, kDelta, kEpsD, kTip));
-    NavigationFunction oracle(model, scene, BeltZone(*surface, kDelta, kEpsD, kTip));
+    const TrialNearTheBelt x(model, q, rng, n);
+    NavigationFunction nav(model, x.scene, x.belt());
+    NavigationFunction oracle(model, x.scene, x.belt());
     const NavigationMode mode = trial % 2 == 0 ? NavigationMode::A : NavigationMode::B;
-    Eigen::VectorXd q_d = q, qd_d(7), dir(7);
-    for (int i = 0; i < 7; ++i) {
-      q_d[i] += 0.3 * n(rng);
-      qd_d[i] = 0.3 * n(rng);
-      dir[i] = n(rng);
-    }
+    const Eigen::VectorXd &q_d = x.q_d, &qd_d = x.qd_d, &dir = x.dir;
     const NavigationEvaluation nominal = nav.evaluate(mode, q, q_d, qd_d);
     const Eigen::Vector3d tip = model.toolPoint(nav.kinematics());
     const double min_before = nav.clearances().minValue();
@@ -351,19 +363,13 @@ TEST(NavigationFunction, MinimaOnDemandAndSharedKinematicsChangeNothing) {
   int beyond_the_influence = 0;
   for (int trial = 0; trial < 24; ++trial) {
     const Eigen::VectorXd q0 = test::randomConfiguration(model, rng, 0.08);
-    std::shared_ptr<const Surface> surface = surfaceAtLevel(model, q0, kDelta, rng);
-    const Scene scene = obstacleScene(model, surface);
-    NavigationFunction lazy(model, scene, BeltZone(*surface, kDelta, kEpsD, kTip));
-    NavigationFunction oracle(model, scene, BeltZone(*surface, kDelta, kEpsD, kTip));
+    const TrialNearTheBelt x(model, q0, rng, n);
+    NavigationFunction lazy(model, x.scene, x.belt());
+    NavigationFunction oracle(model, x.scene, x.belt());
     lazy.setMinimaPolicy(NavigationFunction::MinimaPolicy::OnDemand);
     const NavigationMode mode = trial % 2 == 0 ? NavigationMode::A : NavigationMode::B;
-    Eigen::VectorXd q_d = q0, qd_d(7), dir(7);
-    for (int i = 0; i < 7; ++i) {
-      q_d[i] += 0.3 * n(rng);
-      qd_d[i] = 0.3 * n(rng);
-      dir[i] = n(rng);
-    }
-    dir *= 2e-3 / dir.norm();
+    const Eigen::VectorXd &q_d = x.q_d, &qd_d = x.qd_d;
+    const Eigen::VectorXd dir = x.dir * (2e-3 / x.dir.norm());
     for (int step = 0; step < 10; ++step) {
       const Eigen::VectorXd q = q0 + step * dir;
       const RobotData& k = lazy.kinematicsAt(q);
