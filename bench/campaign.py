@@ -33,7 +33,7 @@ from typing import Any, Dict, List, Optional
 import numpy as np
 
 import surfctl
-from surfctl.read_scenario import read_scenario
+from surfctl.scenario.read_scenario import read_scenario
 
 if sys.version_info >= (3, 11):
     import tomllib

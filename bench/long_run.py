@@ -70,7 +70,7 @@ def run(duration: float, log_every: int = 40):
 
 
 def lap_metrics(log, lap_time: float, laps: int, desired: float):
-    from surfctl.enums import TaskPhase
+    from surfctl.native.enums import TaskPhase
 
     track = np.flatnonzero(log.phase == TaskPhase.TRACK)
     t0 = log.time[track[0]]

@@ -19,7 +19,7 @@ import time
 import numpy as np
 
 import surfctl
-from surfctl.summary import summarize
+from surfctl.run.summary import summarize
 
 EARLIER_LOOP = [("task.path.center_s1s2", [-1.0357, 0.3854]), ("task.path.radii_s1s2", [0.25, 0.15]),
                 ("task.path.start_angle", 4.34), ("task.path.time_scaling", "uniform")]

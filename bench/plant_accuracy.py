@@ -13,7 +13,7 @@ period (h = 0.05 ms). Every option is the same run with its plant settings chang
 - force error: max |F_n − F_n,ref| (N) over the steps where either run is in contact
   (what the sensor reports, so a 1-step shift of the first contact counts as a large error
   at that step), and the difference of the mean normal force in the tracking phase;
-- the paper's claims (surfctl.summary), each option's pass/fail and its values;
+- the paper's claims (surfctl.run.summary), each option's pass/fail and its values;
 - free-swing energy drift: the protocol of tests/cpp/plant/test_ode_plant.cpp
   (FreeSwingConservesEnergy: the PA10 with the test's base placement and a far surface,
   q0 = (0.2, 1, 0.3, −0.9, 0.5, 1.2, 0), τ = 0, 800 periods), max |E − E0| / max KE;
@@ -36,7 +36,7 @@ import numpy as np
 
 import surfctl
 from surfctl import _core
-from surfctl.summary import summarize
+from surfctl.run.summary import summarize
 
 REFERENCE_SUBSTEPS = 50
 

@@ -8,7 +8,7 @@ import time
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
 
 import surfctl  # noqa: E402
-from surfctl.loading import scenario_from_dict  # noqa: E402
+from surfctl.scenario.loading import scenario_from_dict  # noqa: E402
 
 if sys.version_info >= (3, 11):
     import tomllib  # noqa: E402

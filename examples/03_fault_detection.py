@@ -3,7 +3,7 @@ the contact-force monitor. The same run as examples/03_fault_detection.cpp."""
 import dataclasses
 
 import surfctl
-from surfctl.spec import FaultSpec, ForceMonitorSpec, PlantMismatchSpec
+from surfctl.scenario.spec import FaultSpec, ForceMonitorSpec, PlantMismatchSpec
 
 scenario = surfctl.load_scenario("paper")
 scenario = dataclasses.replace(scenario, faults=FaultSpec(plant=PlantMismatchSpec(stiffness_scale=5.0)),

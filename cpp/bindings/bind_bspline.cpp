@@ -1,5 +1,5 @@
 // Geometry, freeform: the B-spline patch and its basis (the basis is what the Python
-// least-squares fit, python/surfctl/bspline_fit.py, builds its design matrices from).
+// least-squares fit, python/surfctl/native/bspline_fit.py, builds its design matrices from).
 // Registered after bind_geometry, which defines the Surface base class.
 #include <pybind11/stl.h>
 
@@ -100,10 +100,10 @@ void bind_bspline(py::module_& m) {
       .def_static(
           "fit",
           [](py::args args, py::kwargs kwargs) {
-            return py::module_::import("surfctl.bspline_fit").attr("fit")(*args, **kwargs);
+            return py::module_::import("surfctl.native.bspline_fit").attr("fit")(*args, **kwargs);
           },
           "BSplineSurface.fit(points, shape=(rows, cols), degree=3, ...): least-squares fit to a measured (m, k, 3) "
-          "point grid; returns a BSplineFit (surface, max_error, rms_error, residuals). See surfctl.bspline_fit.fit.");
+          "point grid; returns a BSplineFit (surface, max_error, rms_error, residuals). See surfctl.native.bspline_fit.fit.");
 
   m.def(
       "bspline_basis_matrix",

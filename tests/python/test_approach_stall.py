@@ -17,7 +17,7 @@ import pytest
 
 import surfctl
 import surfctl._core as core
-from surfctl.loading import scenario_from_dict
+from surfctl.scenario.loading import scenario_from_dict
 
 from surface_matrix import TILTED_CENTRE, scenario_dict
 

@@ -11,12 +11,12 @@ import pytest
 
 import surfctl
 from surfctl import ScenarioError
-from surfctl.build import build_model
-from surfctl.cli import main
-from surfctl.loading import scenario_from_dict
-from surfctl.read_scenario import read_scenario
-from surfctl.simulation import Simulation
-from surfctl.summary import BODY_MODEL_NA, format_summary, summarize
+from surfctl.scenario.build import build_model
+from surfctl.cli.main import main
+from surfctl.scenario.loading import scenario_from_dict
+from surfctl.scenario.read_scenario import read_scenario
+from surfctl.run.simulation import Simulation
+from surfctl.run.summary import BODY_MODEL_NA, format_summary, summarize
 
 MESH = '<geometry><mesh filename="package://surfctl_no_such_package/y.stl"/></geometry>'
 PA10 = surfctl.data_path("pa10.urdf").read_text(encoding="utf-8")
@@ -147,7 +147,7 @@ def test_explicit_sphere_errors_name_the_field(paper_dict):
     assert error(paper_dict, allow_missing_collision=1).field == "robot.allow_missing_collision"
     # An explicit sphere replaces the covering of its link only.
     s = scenario(paper_dict, body_spheres=[ok], allow_missing_collision=True)
-    body = surfctl.build.build_body_model(s, build_model(s))
+    body = surfctl.scenario.build.build_body_model(s, build_model(s))
     sources = {l.link: (l.source, l.spheres) for l in body.links}
     assert sources["link4"] == ("explicit", 1) and sources["link3"][0] == "collision"
 
@@ -172,7 +172,7 @@ def test_explicit_spheres_that_leave_geometry_outside_are_a_hole(paper_dict):
     given = [{"link": names[b.link], "center": list(b.center), "radius": b.radius}
              for b in reference.scene.body_spheres]
     s = scenario(paper_dict, body_spheres=given)
-    body = surfctl.build.build_body_model(s, build_model(s))
+    body = surfctl.scenario.build.build_body_model(s, build_model(s))
     assert body.complete
     assert max(l.uncovered for l in body.links if l.source == "explicit") <= 1e-6
 

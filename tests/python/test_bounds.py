@@ -9,8 +9,9 @@ import warnings
 
 import pytest
 
-from surfctl import ScenarioError, Simulation, load_scenario, setup_checks
-from surfctl.loading import scenario_from_dict
+from surfctl import ScenarioError, Simulation, load_scenario
+from surfctl.scenario import setup_checks
+from surfctl.scenario.loading import scenario_from_dict
 
 PAPER = load_scenario("paper")
 

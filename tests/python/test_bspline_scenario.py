@@ -9,8 +9,8 @@ import pytest
 
 import surfctl
 from surfctl import ScenarioError
-from surfctl.loading import parse_scenario
-from surfctl.models import data_path
+from surfctl.scenario.loading import parse_scenario
+from surfctl.native.models import data_path
 
 PANEL = data_path("panel.toml").read_text(encoding="utf-8")
 

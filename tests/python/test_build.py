@@ -3,8 +3,9 @@ C++ parameter that exists, and a set field arrives with its value."""
 import dataclasses
 
 import surfctl
-from surfctl import _core, build
-from surfctl.spec import ControllerSpec
+from surfctl import _core
+from surfctl.scenario import build
+from surfctl.scenario.spec import ControllerSpec
 
 PAPER = surfctl.load_scenario("paper")
 _CHOICES = {"type", "nav_form", "cross_term", "field_rate"}  # mapped to enums, not copied

@@ -11,7 +11,7 @@ import pytest
 
 import surfctl
 from surfctl import _core
-from surfctl.read_scenario import read_scenario
+from surfctl.scenario.read_scenario import read_scenario
 
 # (K_e N/m, c_e N s/m, k1): the paper's surface; stiff surfaces with a fast and a slow field; a very stiff one.
 CASES = [(100.0, 2.0, 20.0), (500.0, 2.0, 40.0), (5000.0, 2.0, 20.0), (5000.0, 10.0, 8.0), (100.0, 20.0, 20.0), (1e5, 20.0, 20.0)]

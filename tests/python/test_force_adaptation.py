@@ -11,8 +11,8 @@ import copy
 import pytest
 
 from surfctl import ScenarioError, load_scenario
-from surfctl.loading import scenario_from_dict
-from surfctl.robustness import (CASES, FORCE_CASES, LONG_TOOL, LONG_TOOL_SURFACES, SURFACES, run_case,
+from surfctl.scenario.loading import scenario_from_dict
+from surfctl.report.robustness import (CASES, FORCE_CASES, LONG_TOOL, LONG_TOOL_SURFACES, SURFACES, run_case,
                                 with_force_adaptation)
 
 PAPER = load_scenario("paper")
@@ -116,7 +116,7 @@ def test_the_depth_limit_outside_the_work_region_is_the_whole_surfaces():
     # The work region's reach raises the bound only there: the set-up still holds the told eps_d to
     # the paper's conditions (2 delta < rho_m, eps_d + delta < rho_m), and outside the region (the
     # landing, before the tool is within its allowance of the reference) the bound is rho_m's.
-    from surfctl.simulation import Simulation
+    from surfctl.run.simulation import Simulation
     sim = Simulation(with_force_adaptation(SURFACES["ellipsoid"](PAPER), True))
     rho_m = 0.25 ** 2 / 0.75
     assert sim.core.force_whole_surface_max_depth == pytest.approx(0.95 * rho_m - 0.03)
@@ -155,7 +155,7 @@ def test_the_loop_needs_the_dynamic_controller(paper_dict):
 def test_the_set_up_still_holds_the_told_depth_to_the_papers_conditions(paper_dict):
     # Only the adaptation's growth uses the work region's reach: the told eps_d = F_d / K_e and
     # delta must still meet 2 delta < rho_m and eps_d + delta < rho_m, loop on or off.
-    from surfctl.simulation import Simulation
+    from surfctl.run.simulation import Simulation
     for adaptive in (False, True):
         data = copy.deepcopy(paper_dict)
         data["controller"]["force_adaptation"] = adaptive
@@ -173,8 +173,8 @@ def test_a_plane_slab_too_thin_for_the_adaptation_is_refused():
     # The slab is part of the depth bound: a 0.1 m slab leaves 0.95 * 0.05 - delta = 1.75 cm,
     # below the told eps_d = 2 cm. The belt zone itself (delta + eps_d - r_tip = 4.5 cm < 5 cm)
     # and the run with the loop off are fine.
-    from surfctl.robustness import _with_surface
-    from surfctl.simulation import Simulation
+    from surfctl.report.robustness import _with_surface
+    from surfctl.run.simulation import Simulation
     thin = _with_surface(SURFACES["plane"](PAPER), thickness=0.1)
     assert Simulation(with_force_adaptation(thin, False)).core.force_work_region_reach == 0.0
     with pytest.raises(ScenarioError, match=r"depth_margin \* depth_bound - delta = 0.0175 \(depth_bound = 0.05\) "

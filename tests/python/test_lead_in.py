@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from surfctl import ScenarioError, Simulation, _core
-from surfctl.loading import scenario_from_dict
+from surfctl.scenario.loading import scenario_from_dict
 
 
 def _away(paper_dict, **path):

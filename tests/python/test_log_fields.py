@@ -4,7 +4,7 @@ import pytest
 
 import surfctl
 from surfctl import _core
-from surfctl.simulation import Simulation
+from surfctl.run.simulation import Simulation
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,7 @@ import pytest
 import surfctl
 from surfctl import _core
 from surfctl.errors import ScenarioError
-from surfctl.loading import scenario_from_dict
+from surfctl.scenario.loading import scenario_from_dict
 
 from mesh_robots import ROBOTS, ROBOTS_DIR, Oracle, body_geometry, chain_geometry, pin_configuration
 
@@ -88,7 +88,7 @@ def test_the_panda_hand_and_fingers_off_the_chain_are_covered_where_they_are_hel
 
 
 def test_model_command_lists_the_passive_joints_and_the_carried_links(capsys):
-    from surfctl.cli import main
+    from surfctl.cli.main import main
     robot = ROBOTS["panda"]
     assert main(["model", robot.urdf, robot.base_link, "panda_link7"]) == 0
     out = capsys.readouterr().out
@@ -201,7 +201,7 @@ def test_package_paths_key_finds_a_package(paper_dict, tmp_path):
     urdf = _mesh_urdf(tmp_path, 'filename="package://my_meshes/box.stl"')
     assert "unknown package 'my_meshes'" in _scenario_error(paper_dict, urdf)
     s = _scenario(paper_dict, urdf, package_paths=[str(tmp_path / "pkgs")])
-    body = surfctl.build.build_body_model(s, surfctl.build.build_model(s))
+    body = surfctl.scenario.build.build_body_model(s, surfctl.scenario.build.build_model(s))
     link4 = [l for l in body.links if l.link == "link4"][0]
     assert body.complete and link4.source == "collision" and link4.spheres > 0
     with pytest.raises(ScenarioError) as info:

@@ -17,11 +17,11 @@ import pytest
 import coal
 
 import surfctl
-from surfctl.build import rpy_matrix
+from surfctl.scenario.build import rpy_matrix
 from surfctl.errors import ScenarioError
-from surfctl.loading import scenario_from_dict
-from surfctl.simulation import Simulation
-from surfctl.summary import summarize
+from surfctl.scenario.loading import scenario_from_dict
+from surfctl.run.simulation import Simulation
+from surfctl.run.summary import summarize
 
 from mesh_robots import ROBOTS, Oracle, _tf, body_geometry, pin_configuration, shape_points
 

@@ -12,8 +12,8 @@ import pytest
 
 import surfctl
 from surfctl import ScenarioError, load_scenario, parse_scenario
-from surfctl.enums import TaskPhase
-from surfctl.spec import MoveSpec, PathSpec, RegionSpec, Scenario
+from surfctl.native.enums import TaskPhase
+from surfctl.scenario.spec import MoveSpec, PathSpec, RegionSpec, Scenario
 
 PAPER_TEXT = (Path(surfctl.__file__).parent / "data" / "paper.toml").read_text()
 M = "[[task.moves]]\nto_s1s2 = [-1.0, 0.3]\n"

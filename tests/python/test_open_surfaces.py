@@ -10,7 +10,7 @@ import pytest
 
 import surfctl
 from surfctl import ScenarioError, _core
-from surfctl.loading import scenario_from_dict
+from surfctl.scenario.loading import scenario_from_dict
 
 from surface_matrix import scenario_dict
 

@@ -1,12 +1,12 @@
-"""--set KEY=VALUE (surfctl.overrides): parsed like TOML, applied to the parsed document, and
+"""--set KEY=VALUE (surfctl.scenario.overrides): parsed like TOML, applied to the parsed document, and
 refused with exactly the error the same value gives in the file."""
 import pytest
 
 import surfctl
 from surfctl import ScenarioError
-from surfctl.cli import main
-from surfctl.loading import load_scenario, parse_scenario
-from surfctl.overrides import apply_overrides, override_text, parse_assignment, parse_key
+from surfctl.cli.main import main
+from surfctl.scenario.loading import load_scenario, parse_scenario
+from surfctl.scenario.overrides import apply_overrides, override_text, parse_assignment, parse_key
 
 PAPER = str(surfctl.data_path("paper.toml"))
 

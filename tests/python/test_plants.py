@@ -8,7 +8,7 @@ import pytest
 
 import surfctl
 from surfctl import _core
-from surfctl.build import build_surface
+from surfctl.scenario.build import build_surface
 
 RAIL_URDF = """<?xml version="1.0"?>
 <robot name="rail">

@@ -4,7 +4,7 @@ import io
 
 import pytest
 
-from surfctl.progress import ProgressBar, format_duration, is_interactive
+from surfctl.run.progress import ProgressBar, format_duration, is_interactive
 
 
 class _Terminal(io.StringIO):

@@ -7,7 +7,7 @@ import pytest
 
 import surfctl
 from surfctl import _core
-from surfctl.build import build_belt, build_model, build_scene, build_surface
+from surfctl.scenario.build import build_belt, build_model, build_scene, build_surface
 
 PAPER = surfctl.load_scenario("paper")
 TARGET = PAPER.task.target

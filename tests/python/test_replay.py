@@ -1,4 +1,4 @@
-"""The 3-D replay (surfctl/replay.py, docs/replay.md): its frame data against the log and the C++
+"""The 3-D replay (surfctl/replay/page.py, docs/replay.md): its frame data against the log and the C++
 model, a self-contained page with no network resource, and — in headless Chromium with software
 GL — a page that draws (screenshots at two times differ and are not blank) and logs no error."""
 import base64
@@ -13,10 +13,11 @@ import numpy as np
 import pytest
 
 import surfctl
-from surfctl import replay, replay_scene
-from surfctl.cli import main
-from surfctl.enums import TaskPhase
-from surfctl.replay_scene import read_mesh_file, resolve_mesh_path, surface_mesh
+from surfctl.replay import page as replay
+from surfctl.replay import scene as replay_scene
+from surfctl.cli.main import main
+from surfctl.native.enums import TaskPhase
+from surfctl.replay.scene import read_mesh_file, resolve_mesh_path, surface_mesh
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 needs_chromium = pytest.mark.skipif(

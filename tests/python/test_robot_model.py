@@ -100,7 +100,7 @@ def test_errors_map_to_value_error(model, tmp_path):
 
 
 def test_cli_model_summary(capsys):
-    from surfctl.cli import main
+    from surfctl.cli.main import main
     assert main(["model", "pa10"]) == 0
     out = capsys.readouterr().out
     assert "7 joints" in out and "j7" in out

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from surfctl import ScenarioError, Simulation, load_scenario, parse_scenario
-from surfctl.enums import TaskPhase
-from surfctl.robustness import CASES, run_case, with_faults
-from surfctl.spec import FaultSpec, ForceMonitorSpec, PlantMismatchSpec
+from surfctl.native.enums import TaskPhase
+from surfctl.report.robustness import CASES, run_case, with_faults
+from surfctl.scenario.spec import FaultSpec, ForceMonitorSpec, PlantMismatchSpec
 
 PAPER = load_scenario("paper")
 F_D = PAPER.task.desired_force

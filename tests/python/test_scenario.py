@@ -8,8 +8,8 @@ import pytest
 
 import surfctl
 from surfctl import ScenarioError, _core, _format, load_scenario, parse_scenario
-from surfctl.build import build_belt, build_model, build_scene, build_surface
-from surfctl.loading import scenario_from_dict
+from surfctl.scenario.build import build_belt, build_model, build_scene, build_surface
+from surfctl.scenario.loading import scenario_from_dict
 
 PAPER = load_scenario("paper")
 
@@ -239,14 +239,14 @@ def test_other_surface_types(paper_dict):
                         "stiffness": 50.0}
     thick = load_modified(paper_dict, thick_plane)
     assert thick.surface.thickness == 0.4
-    from surfctl.build import build_surface
+    from surfctl.scenario.build import build_surface
     assert build_surface(thick.surface).solid_half_thickness() == pytest.approx(0.2)
 
 
 # --------------------------------------------------------------------------- bad input (issue 8, docs/bad-input.md)
 # Checks that need the robot and the geometry: at load (setup_checks.check_geometry) or
 # when the Simulation is set up (setup_checks.check_setup).
-from surfctl import setup_checks  # noqa: E402
+from surfctl.scenario import setup_checks  # noqa: E402
 
 
 
@@ -468,7 +468,7 @@ def test_urdf_that_is_not_a_serial_chain(paper_dict, tmp_path):
 
 
 def test_cli_check_reports_set_up_errors(paper_toml_with, tmp_path, capsys):
-    from surfctl.cli import main
+    from surfctl.cli.main import main
 
     bad_path = tmp_path / "slow.toml"
     slow = "[" + ", ".join(["1e-6"] * 7) + "]"

@@ -4,8 +4,8 @@ import dataclasses
 import math
 
 import surfctl
-from surfctl.spec import FaultSpec, SensorFaultSpec
-from surfctl.simulation import Simulation
+from surfctl.scenario.spec import FaultSpec, SensorFaultSpec
+from surfctl.run.simulation import Simulation
 
 
 def _scenario(sensor_sigma, fault_sigma):

@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 
 import surfctl
-from surfctl import Log, Simulation, _core, cli
-from surfctl.enums import NavigationMode, PlantEventType, TaskPhase, collision_name, phase_name
-from surfctl.log import CORE_FIELDS, LOG_FIELDS
-from surfctl.summary import SUMMARY_KEYS, summarize
+from surfctl import Log, Simulation, _core
+from surfctl.cli import main as cli
+from surfctl.native.enums import NavigationMode, PlantEventType, TaskPhase, collision_name, phase_name
+from surfctl.run.log import CORE_FIELDS, LOG_FIELDS
+from surfctl.run.summary import SUMMARY_KEYS, summarize
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,7 @@ import math
 import pytest
 
 import surfctl
-from surfctl.loading import scenario_from_dict
+from surfctl.scenario.loading import scenario_from_dict
 
 from surface_matrix import CASES, case_id, scenario_dict
 
@@ -108,7 +108,7 @@ def test_the_start_point_torque_breaks_the_limit_the_midpoint_torque_keeps(paper
     Both runs take five ODE sub-steps per period, not the paper's one: one explicit step over the
     period integrates exactly the held-torque model the guard assumes, so the plant cannot show
     what the torque does inside the period (measured with one sub-step: 0.984, no excess)."""
-    import surfctl.simulation as simulation_module
+    import surfctl.run.simulation as simulation_module
 
     build_params = simulation_module.build_params
 

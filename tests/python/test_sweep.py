@@ -18,8 +18,8 @@ pd = pytest.importorskip("pandas")  # the `test` extra installs it; see test_swe
 pytest.importorskip("distributed")
 
 import surfctl  # noqa: E402
-from surfctl.sweep_results import WALL_CLOCK_COLUMNS, read_csv  # noqa: E402
-from surfctl.sweep_variants import make_variants  # noqa: E402
+from surfctl.sweeps.results import WALL_CLOCK_COLUMNS, read_csv  # noqa: E402
+from surfctl.sweeps.variants import make_variants  # noqa: E402
 
 SHORT = {"simulation.max_duration": 7.0}
 GRID = {"task.desired_force": [2, 3], "surface.stiffness": [100.0, 150.0], "controller.k1": [20, 0]}  # k1 = 0: refused
@@ -164,7 +164,7 @@ def test_a_worker_killed_mid_run_is_a_crashed_row_and_the_sweep_finishes(tmp_pat
 
 
 def test_the_cli_sweep_writes_the_table_and_the_report(tmp_path, capsys):
-    from surfctl.cli import main
+    from surfctl.cli.main import main
 
     code = main(["sweep", "paper", "--vary", "controller.k1=20,0", "--set", "simulation.max_duration=7",
                  "--workers", "2", "--out", str(tmp_path / "cli"), "--no-plots", "--keep-logs"])

@@ -9,8 +9,8 @@ from pathlib import Path
 import pytest
 
 import surfctl
-from surfctl.cli import main
-from surfctl.sweeps import SweepDependencyError, require_dependencies
+from surfctl.cli.main import main
+from surfctl.sweeps.run_sweep import SweepDependencyError, require_dependencies
 
 _BLOCK = "import sys\nfor name in ('pandas', 'dask', 'distributed'):\n    sys.modules[name] = None\n"
 
@@ -35,13 +35,13 @@ def test_the_check_passes_when_the_packages_are_there():
 
 def test_the_cli_without_the_extra_runs_a_scenario_and_refuses_a_sweep(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(Path(surfctl.__file__).resolve().parents[1]))
-    run = _BLOCK + ("from surfctl.cli import main\n"
+    run = _BLOCK + ("from surfctl.cli.main import main\n"
                     f"sys.exit(main(['run', 'paper', '--set', 'simulation.max_duration=1', '--out', {str(tmp_path)!r},"
                     " '--no-plots', '--no-progress', '--no-fail']))\n")
     r = subprocess.run([sys.executable, "-c", run], env=env, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
     assert (tmp_path / "summary.json").exists() and "pandas" not in r.stderr
-    sweep = _BLOCK + "from surfctl.cli import main\nsys.exit(main(['sweep', 'paper', '--vary', 'task.delta=0.03']))\n"
+    sweep = _BLOCK + "from surfctl.cli.main import main\nsys.exit(main(['sweep', 'paper', '--vary', 'task.delta=0.03']))\n"
     r = subprocess.run([sys.executable, "-c", sweep], env=env, capture_output=True, text=True, timeout=600,
                        cwd=tmp_path)
     assert r.returncode == 2, r.stdout + r.stderr

@@ -1,10 +1,10 @@
-"""A sweep's variants (surfctl.sweep_variants): the grid's order, reproducible draws, ids that
+"""A sweep's variants (surfctl.sweeps.variants): the grid's order, reproducible draws, ids that
 survive a grown grid, and the malformed sweeps that are refused."""
 import random
 
 import pytest
 
-from surfctl.sweep_variants import make_variants, parse_sample, parse_vary, split_values, variant_id
+from surfctl.sweeps.variants import make_variants, parse_sample, parse_vary, split_values, variant_id
 
 
 def test_the_grid_is_the_product_first_key_slowest_with_the_fixed_overrides_first():

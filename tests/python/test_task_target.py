@@ -6,7 +6,7 @@ import pytest
 
 import surfctl
 from surfctl import _core
-from surfctl.enums import TaskPhase
+from surfctl.native.enums import TaskPhase
 
 
 @pytest.fixture(scope="module")

@@ -1,7 +1,7 @@
 #pragma once
 // The control grid of a [surface] type = "bspline": inline (control_points, an array of
 // rows of [x, y, z]) or from a file (control_points_file, .npy or .csv). The messages are
-// python/surfctl/read_control_points.py's, so both readers refuse the same files alike.
+// python/surfctl/scenario/read_control_points.py's, so both readers refuse the same files alike.
 #include <string>
 #include <vector>
 

@@ -1,4 +1,4 @@
-// The build of python/surfctl/simulation.py in C++, step for step and with its error
+// The build of python/surfctl/run/simulation.py in C++, step for step and with its error
 // fields: the same spec must give bit-identical objects on both sides, so the order of
 // the arithmetic (rpyMatrix, the ellipse's centre) follows the Python code.
 #include "surfctl/scenario/scenario_builder.hpp"
@@ -402,7 +402,7 @@ SimulationOptions buildSimulationOptions(const ScenarioSpec& s, const RobotModel
     o.max_steps = steps >= INT_MAX ? INT_MAX : std::max(1, static_cast<int>(steps));  // checkRunLength bounds it
   }
   o.log_every = s.simulation.log_every;
-  // The faults (as python/surfctl/build.py builds them).
+  // The faults (as python/surfctl/scenario/build.py builds them).
   o.faults.sensor = s.faults.sensor;
   if (s.sensor.force_noise_std > 0.0) {
     // One force-noise model, the faults' (docs/plant.md §3): [sensor] noise adds to it.

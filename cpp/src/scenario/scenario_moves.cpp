@@ -1,5 +1,5 @@
 // task.approach = "nearest" and [[task.moves]] (docs/navigation.md §4.2): the builder's part
-// that python/surfctl/simulation.py (Simulation._plan_moves) mirrors step for step, with the
+// that python/surfctl/run/simulation.py (Simulation._plan_moves) mirrors step for step, with the
 // same fields and messages.
 #include "surfctl/model/format.hpp"
 #include "surfctl/reference/contact_move.hpp"

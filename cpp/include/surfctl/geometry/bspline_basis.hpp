@@ -1,7 +1,7 @@
 #pragma once
 // B-spline basis functions on a clamped uniform knot vector: degree + 1 knots at 0 and at
 // 1, the inner knots evenly spaced. The basis of BSplineSurface (docs/geometry.md,
-// "B-spline patch") and of its least-squares fit (python/surfctl/bspline_fit.py).
+// "B-spline patch") and of its least-squares fit (python/surfctl/native/bspline_fit.py).
 //
 // The derivatives are the algorithm of L. Piegl and W. Tiller, "The NURBS Book", A2.3
 // (DersBasisFuns), on fixed-size arrays so an evaluation allocates nothing.

@@ -1,6 +1,6 @@
 #pragma once
 // From a ScenarioSpec to what a Simulation needs, by the steps of the Python build
-// (python/surfctl/simulation.py: build_model, build_surface, build_scene, build_params,
+// (python/surfctl/run/simulation.py: build_model, build_surface, build_scene, build_params,
 // build_options, Simulation.__init__; faults.py: apply_faults): the robot placed, the
 // scene, the belt zone, the inverse kinematics of the start and the target, the lifted
 // path, the task plan, the controller parameters and the simulation options. A failure

@@ -1,0 +1,1 @@
+"""The ``surfctl`` command: ``main`` and the ``sweep`` sub-command's arguments."""

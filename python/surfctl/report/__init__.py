@@ -1,0 +1,1 @@
+"""Reports of runs: the figures and the fault-case (robustness) tables."""

@@ -1,0 +1,1 @@
+"""Running a scenario: the log and its fields, the progress bar, ``Simulation``, the summary against the claims."""
