@@ -37,7 +37,7 @@ int run(int argc, char** argv) {
               (log.tool.col(last) - log.target.col(last)).norm(), log.normal_force[last], s.desired_force);
 
   // The paper's claims (the same table as `surfctl run`; docs/scenario-format.md).
-  const surfctl::RunSummary summary = surfctl::summarizeRun(sim, s.desired_force, s.body.complete());
+  const surfctl::RunSummary summary = surfctl::summarizeRun(sim, s.summaryOptions());
   for (const surfctl::Claim& c : summary.claims) {
     char value[32] = "-";
     if (!std::isnan(c.value)) std::snprintf(value, sizeof value, "%.6g", c.value);

@@ -27,7 +27,7 @@ int run(int argc, char** argv) {
 
   surfctl::Simulation sim(s.model, s.scene, s.belt, s.plan, s.params, s.options, s.q0);
   sim.run();
-  const surfctl::RunSummary summary = surfctl::summarizeRun(sim, s.desired_force, s.body.complete());
+  const surfctl::RunSummary summary = surfctl::summarizeRun(sim, s.summaryOptions());
   std::printf("%s after %d steps (%.2f s simulated); first contact at step %d\n",
               sim.stopped() ? ("stopped: " + sim.stopReason()).c_str() : "finished", sim.log().size, sim.time(),
               sim.contactStep());

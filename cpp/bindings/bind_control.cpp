@@ -117,6 +117,8 @@ void bind_control(py::module_& m) {
       .def_readwrite("contact_stiffness", &DynamicControllerParams::contact_stiffness, "N/m")
       .def_readwrite("contact_damping", &DynamicControllerParams::contact_damping, "N s/m")
       .def_readwrite("contact_braking", &DynamicControllerParams::contact_braking, "m/s^2")
+      .def_readwrite("contact_force_margin", &DynamicControllerParams::contact_force_margin,
+                     "N: F_max - F_d, bounds the touch-down's normal speed by it / sqrt(K_e m_N); 0 = none")
       .def_readwrite("force_adaptation", &DynamicControllerParams::force_adaptation)
       .def("validate", &DynamicControllerParams::validate)
       .def("copy", [](const DynamicControllerParams& p) { return DynamicControllerParams(p); })
@@ -124,7 +126,7 @@ void bind_control(py::module_& m) {
         return fieldRepr(self, "DynamicControllerParams",
                          {"pi2", "cross_gain", "cross_term", "cross_epsilon", "field_rate", "fd_step", "compensate_contact",
                           "midpoint_torque", "rate_guard", "rate_guard_margin", "rate_guard_change_margin", "period", "contact_speed_guard", "contact_stiffness",
-                          "contact_damping", "contact_braking", "force_adaptation",
+                          "contact_damping", "contact_braking", "contact_force_margin", "force_adaptation",
                           "kinematic"});
       });
 
@@ -239,6 +241,9 @@ void bind_control(py::module_& m) {
                             "Keyword-constructible.");
   plan.def(py::init([](const py::kwargs& kw) { return kwConstruct<TaskPlan>(kw); }))
       .def_readwrite("q_target", &TaskPlan::q_target, "destination on g' (rad)")
+      .def_readwrite("q_above", &TaskPlan::q_above,
+                     "the soft touch-down's hover configuration (rad; empty: touch down where the approach meets the belt)")
+      .def_readwrite("above_radius", &TaskPlan::above_radius, "m: within it of the hover point the descent begins")
       .def_readwrite("approach_timeout", &TaskPlan::approach_timeout, "s")
       .def_readwrite("stabilize_duration", &TaskPlan::stabilize_duration, "s")
       .def_property(

@@ -28,6 +28,7 @@ void bind_navigation(py::module_& m) {
       .value("OBSTACLE", NavigationFactor::Obstacle)
       .value("BELT", NavigationFactor::Belt)
       .value("BORDER", NavigationFactor::Border)
+      .value("HOVER", NavigationFactor::Hover)
       .value("DENOMINATOR", NavigationFactor::Denominator)
       .def_property_readonly("description", [](NavigationFactor f) { return std::string(toString(f)); });
 

@@ -25,6 +25,7 @@
 #include "surfctl/reference/path_lifting.hpp"
 #include "surfctl/geometry/scene.hpp"
 #include "surfctl/reference/surface_ik.hpp"
+#include "surfctl/reference/touchdown.hpp"
 #include "surfctl/reference/surface_path.hpp"
 
 namespace surfctl::python {
@@ -242,6 +243,18 @@ void bind_reference(py::module_& m) {
       },
       py::arg("model"), py::arg("scene"), py::arg("tip_point"), py::arg("axis"), py::arg("seed") = py::none(),
       py::arg("options") = py::none(), "the same solver for any tip point and tool axis (e.g. in free space)");
+  m.def(
+      "solve_hover_above",
+      [](const RobotModel& model, const Scene& scene, const BeltZone& belt, const SurfaceIkResult& contact,
+         const py::object& options) {
+        const SurfaceIkOptions o = options.is_none() ? SurfaceIkOptions() : options.cast<SurfaceIkOptions>();
+        return solveHoverAbove(model, scene, belt, contact, o);
+      },
+      py::arg("model"), py::arg("scene"), py::arg("belt"), py::arg("contact"), py::arg("options") = py::none(),
+      "the hover configuration of a soft touch-down above a contact target (TaskPlan.q_above; docs/force.md)");
+  m.def("hover_gap", &hoverGap, py::arg("belt"), "m: how far above the surface the hover tip is");
+  m.def("hover_start_problem", &hoverStartProblem, py::arg("model"), py::arg("belt"), py::arg("q0"),
+        "why the tool cannot hover from q0 (its tip not outside the belt), or ''");
 
   // ------------------------------------------------------------------ paths
   py::class_<SurfacePath>(m, "SurfacePath", "A path s(u) in a surface's (s1, s2) parameter space, u in [0, 1].")

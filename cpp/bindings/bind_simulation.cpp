@@ -12,12 +12,14 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <typeinfo>
 
 #include "array_checks.hpp"
 #include "bindings.hpp"
 #include "struct_helpers.hpp"
+#include "surfctl/simulation/log_digest.hpp"
 #include "surfctl/simulation/run_summary.hpp"
 #include "surfctl/simulation/simulation.hpp"
 
@@ -196,6 +198,7 @@ void bind_simulation(py::module_& m) {
       .value("FORCE_MISMATCH_CLEARED", SimEventType::ForceMismatchCleared)
       .value("FORCE_UNREACHABLE", SimEventType::ForceUnreachable)
       .value("APPROACH_STALLED", SimEventType::ApproachStalled)
+      .value("HOVER_ABANDONED", SimEventType::HoverAbandoned)
       .def_property_readonly("label", [](SimEventType t) { return std::string(toString(t)); });
 
   py::class_<SimEvent>(m, "SimEvent", "One event of a run: type, step, index (joint/pair/phase...), value, fatal")
@@ -284,28 +287,55 @@ void bind_simulation(py::module_& m) {
                                       for (const LogFieldInfo& f : kSimulationLogFields) names.emplace_back(f.name);
                                       return names;
                                     })
+      .def(
+          "log_digest", [](const Simulation& self) { return logDigest(self).toString(); },
+          "the run's digest (logDigest: every log column but the wall clock, every event, how it ended), "
+          "e.g. '4893f7a8e2285a0c rows=10363 events=22'")
       .def("log_array", &logArray, py::arg("name"),
            "read-only numpy view of the log field (no copy): (size,) or (size, n); the Simulation is its base")
       .def(
           "summary",
-          [](const Simulation& self, double desired_force, bool body_model_complete) {
-            const RunSummary s = summarizeRun(self, desired_force, body_model_complete);
+          [](const Simulation& self, double desired_force, double max_force, std::optional<bool> body_model_complete) {
+            SummaryOptions options;
+            options.desired_force = desired_force;
+            options.max_force = max_force;
+            options.body_model = !body_model_complete ? BodyModelStatus::Unknown
+                                 : *body_model_complete ? BodyModelStatus::Complete
+                                                        : BodyModelStatus::Incomplete;
+            const RunSummary s = summarizeRun(self, options);
             py::dict out;
             out["max_joint_velocity_ratio"] = s.max_joint_velocity_ratio;
             out["min_joint_limit_margin"] = s.min_joint_limit_margin;
             out["min_obstacle_clearance"] = s.min_obstacle_clearance;
             out["min_region_clearance"] = s.min_region_clearance;
             out["collisions"] = s.collisions;
+            out["dropped_events"] = s.dropped_events;
             out["contact_step"] = s.contact_step;
+            out["max_normal_force"] = s.max_normal_force;
+            out["max_force"] = s.max_force;
+            out["contact_force_error_rms"] = s.contact_force_error_rms;
+            out["contact_force_worst_motion"] = s.contact_force_worst_motion;
+            out["transfer_force_error_rms"] = s.transfer_force_error_rms;
+            out["stabilize_arrival_time"] = s.stabilize_arrival_time;
             out["stabilize_final_position_error"] = s.stabilize_final_position_error;
             out["stabilize_force_mean"] = s.stabilize_force_mean;
             out["stabilize_force_error_rms"] = s.stabilize_force_error_rms;
             out["force_settling_time"] = s.force_settling_time;
+            py::list moves;
+            for (const MoveSummary& m : s.moves) {
+              py::dict d;
+              d["complete"] = m.complete;
+              d["final_position_error"] = m.final_position_error;
+              moves.append(d);
+            }
+            out["moves"] = moves;
             out["track_error_initial"] = s.track_error_initial;
             out["track_error_max_second_half"] = s.track_error_max_second_half;
             out["track_force_mean"] = s.track_force_mean;
             out["track_force_error_rms"] = s.track_force_error_rms;
             out["track_path_coverage"] = s.track_path_coverage;
+            out["stages"] = s.stages;
+            out["stages_completed"] = s.stages_completed;
             out["sim_time"] = s.sim_time;
             py::list claims;
             for (const Claim& c : s.claims) {
@@ -320,11 +350,16 @@ void bind_simulation(py::module_& m) {
             }
             out["claims"] = claims;
             out["passed"] = s.passed;
-            out["body_model_complete"] = s.body_model_complete;
+            if (body_model_complete) {
+              out["body_model_complete"] = *body_model_complete;
+            } else {
+              out["body_model_complete"] = py::none();
+            }
             return out;
           },
-          py::arg("desired_force"), py::arg("body_model_complete") = true,
-          "the C++ summary of the run against the paper's claims (RunSummary; NaN for a phase not completed)");
+          py::arg("desired_force"), py::arg("max_force") = 0.0, py::arg("body_model_complete") = py::none(),
+          "the C++ summary of the run against its claims (RunSummary; NaN for a stage not completed); "
+          "max_force 0 = 1.5 desired_force; body_model_complete None = not known (fails the body's claims)");
 }
 
 }  // namespace surfctl::python

@@ -11,6 +11,7 @@ target_link_libraries(surfctl_test_support PUBLIC surfctl::surfctl GTest::gtest)
 target_include_directories(surfctl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(surfctl_test_support PUBLIC
   SURFCTL_DATA_DIR="${PROJECT_SOURCE_DIR}/python/surfctl/data"
+  SURFCTL_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   $<$<BOOL:${SURFCTL_SANITIZE}>:SURFCTL_SANITIZE=1>)
 
 file(GLOB_RECURSE SURFCTL_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp")
@@ -25,7 +26,7 @@ foreach(src ${SURFCTL_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900)
 endforeach()
 
-# A developer's check, not a test: the digest of the paper run's log (scripts/paper-log-digest.sh).
+# The digest of the paper run's log, printed (scripts/paper-log-digest.sh); test_golden_digest compares it.
 add_executable(paper_log_digest tools/paper_log_digest.cpp)
 target_link_libraries(paper_log_digest PRIVATE surfctl::surfctl)
 target_compile_definitions(paper_log_digest PRIVATE SURFCTL_DATA_DIR="${PROJECT_SOURCE_DIR}/python/surfctl/data")

@@ -224,7 +224,7 @@ def test_no_false_pass_with_a_hole(paper_dict, tmp_path):
     assert [(c["name"], c["status"], c.get("note")) for c in cpp["claims"]] == \
         [(c["name"], c["status"], c.get("note")) for c in summary["claims"]]
     assert cpp["passed"] is False and cpp["body_model_complete"] is False
-    whole = {c["name"]: c for c in sim.core.summary(s.task.desired_force)["claims"]}
+    whole = {c["name"]: c for c in sim.core.summary(s.task.desired_force, body_model_complete=True)["claims"]}
     assert whole["min_obstacle_clearance"]["status"] == "pass" and "note" not in whole["min_obstacle_clearance"]
     # The rule itself: the same log with a complete body model lets the claim pass.
     log = sim.log

@@ -25,7 +25,8 @@ def contact_scenario(paper_dict, kind, stiffness, damping, k1):
         d.pop("regions")
         d.pop("obstacles")
     d["surface"].update(stiffness=stiffness, damping=damping)
-    d["task"].update(stabilize_duration=1.0, path={"type": "none"})
+    # The paper's approach (task.touchdown = "direct"): its fast arrival is what the contact bound must brake.
+    d["task"].update(stabilize_duration=1.0, path={"type": "none"}, touchdown="direct")
     d.setdefault("controller", {})["k1"] = k1
     # Five ODE sub-steps, not paper.toml's one: the transient inside a period is what is tested,
     # and one explicit step per period would integrate exactly the held-torque model (docs/plant.md §9).

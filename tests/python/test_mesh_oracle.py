@@ -223,7 +223,8 @@ def test_fingers_pressed_into_the_surface_are_a_collision_naming_them():
     sim = Simulation(s)
     log = sim.run()
     hits = [e["description"] for e in sim.events if e["type"] == "collision"]
-    assert any("link 'panda_leftfinger' (carried by 'panda_hand') and the surface" in h for h in hits), hits
+    assert any(f"link 'panda_{side}finger' (carried by 'panda_hand') and the surface" in h
+               for h in hits for side in ("left", "right")), hits
     summary = summarize(log, s)
     assert summary["passed"] is False
     left = next(l for l in summary["body_model"]["links"] if l["link"] == "panda_leftfinger")

@@ -112,7 +112,7 @@ def test_nearest_lands_near_the_start_then_moves_to_the_target():
     assert np.linalg.norm(tool[moving[-1]] - target_tip) <= 0.002      # then reached the target
     force = np.asarray(log.normal_force)[moving]
     assert np.max(np.abs(force - s.task.desired_force)) <= 0.1 * s.task.desired_force
-    assert sim.contact_step is not None and sim.contact_step <= 110  # measured 94; the direct approach: 934
+    assert sim.contact_step is not None and sim.contact_step <= 190  # measured 168 (the soft touch-down from above the landing); the direct approach: 934
 
 
 def test_nearest_on_the_paper_scenario_is_refused_after_re_planning_around_the_body():

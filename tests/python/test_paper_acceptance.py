@@ -44,14 +44,17 @@ def test_paper_scenario_meets_every_claim(paper_run):
     # makes the run worse but stays inside the paper's bounds is caught (2026-12-24, one ODE
     # sub-step per period, docs/plant.md §9):
     # joint margin 0.291 rad, obstacle clearance 0.0233 m (the forearm passing O1 inside its 0.1 m
-    # influence distance), region clearance 0.134 m, contact at step 933, stabilization 8.0e-14 m
-    # and 2.0000 N, tracking from 0.18992 m to 4.26e-5 m (second half; 1.06e-5 m with five
-    # sub-steps) at 2.0001 N; max ratio 0.9803 with the midpoint torque.
+    # influence distance), region clearance 0.134 m, contact at step 1020 (the soft touch-down from
+    # the hover point; 933 with task.touchdown = "direct"), peak force 2.183 N, stabilization
+    # 8.0e-14 m and 2.0000 N, tracking from 0.18992 m to 4.26e-5 m (second half; 1.06e-5 m with
+    # five sub-steps) at 2.0001 N; max ratio 0.9803 with the midpoint torque.
     assert summary["max_joint_velocity_ratio"] <= 0.99
     assert summary["min_joint_limit_margin"] >= 0.27
     assert 0.021 <= summary["min_obstacle_clearance"] < 0.1
     assert summary["min_region_clearance"] >= 0.12
-    assert 900 <= summary["contact_step"] <= 950
+    assert 1000 <= summary["contact_step"] <= 1040
+    assert summary["max_normal_force"] <= 2.25  # the paper's F_max is 1.5 F_d = 3 N
+    assert summary["stages_completed"] == summary["stages"] == 3
     assert summary["stabilize_final_position_error"] <= 1e-9
     assert summary["stabilize_force_mean"] == pytest.approx(F_d, rel=1e-3)
     assert summary["track_error_max_second_half"] <= 6e-5

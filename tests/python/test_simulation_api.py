@@ -163,7 +163,8 @@ def test_complete_kinematic_run(scenario):
     assert log.phase[-1] == TaskPhase.DONE
     s = summarize(log, scenario)
     assert s["contact_step"] is not None and s["contact_step"] == sim.contact_step
-    for key in SUMMARY_KEYS:
+    # None where the run has nothing to say: no touch-down slide (the tool lands at its target).
+    for key in set(SUMMARY_KEYS) - {"transfer_force_error_rms"}:
         assert s[key] is not None, key
     types = [e["type"] for e in sim.events]
     assert "first_contact" in types and "mode_to_B" in types

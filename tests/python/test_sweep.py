@@ -107,7 +107,7 @@ def test_a_row_equals_a_single_run_of_its_variant(local_sweep, tmp_path):
     for key, value in single.items():
         if key == "claims":
             assert {c["name"]: c["status"] for c in value} == {c["name"]: row[f"claim.{c['name']}"] for c in value}
-        elif key == "body_model":
+        elif key in ("body_model", "moves"):  # summary.json only; each move's claim has its column
             continue
         elif value is None:
             assert pd.isna(row[key]), key

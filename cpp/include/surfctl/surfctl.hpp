@@ -43,6 +43,7 @@
 #include "surfctl/reference/contact_move.hpp"
 #include "surfctl/reference/rate_aware_scaling.hpp"
 #include "surfctl/reference/surface_route.hpp"
+#include "surfctl/reference/touchdown.hpp"
 
 // control
 #include "surfctl/control/contact_speed_bound.hpp"
@@ -63,6 +64,7 @@
 
 // simulation
 #include "surfctl/simulation/fault_injection.hpp"
+#include "surfctl/simulation/log_digest.hpp"
 #include "surfctl/simulation/log_fields.hpp"
 #include "surfctl/simulation/run_summary.hpp"
 #include "surfctl/simulation/simulation.hpp"

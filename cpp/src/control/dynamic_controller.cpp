@@ -35,7 +35,8 @@ void DynamicControllerParams::validate() const {
                                 ", expected a value >= 0 with rate_guard_margin + 2 * it < 1");
   }
   for (const auto& [field, v] : {std::pair<const char*, double>{"contact_stiffness", contact_stiffness},
-                                 {"contact_damping", contact_damping}}) {
+                                 {"contact_damping", contact_damping},
+                                 {"contact_force_margin", contact_force_margin}}) {
     if (!std::isfinite(v) || v < 0.0) {
       throw std::invalid_argument(std::string("DynamicControllerParams: ") + field + " = " + formatNumber(v) +
                                   ", expected a finite value >= 0");
@@ -155,7 +156,14 @@ void DynamicController::boundContactSpeed(const Eigen::Ref<const Eigen::VectorXd
   const double v_c = contactSpeedLimit(normal_k_, kin_.velocityLimit(), 0.5 * params_.rate_guard_margin, T,
                                        params_.contact_stiffness, params_.contact_damping);
   d.contact_speed_limit = v_c;
-  const double v_approach = std::sqrt(v_c * v_c + 2.0 * a_b * gap_next);
+  // The speed at which the tool may meet the surface: v_c, and v_F for the force it adds.
+  double v_meet = v_c;
+  const double inverse_mass = normal_q_.dot(normal_k_);  // n_qᵀ M⁻¹ n_q = 1/m_N
+  if (params_.contact_force_margin > 0.0 && params_.contact_stiffness > 0.0 && inverse_mass > 0.0) {
+    v_meet = std::min(v_meet, params_.contact_force_margin * std::sqrt(inverse_mass / params_.contact_stiffness));
+  }
+  // Pressing in once touching is the rate bound's business (±v_c), arriving is v_meet's.
+  const double v_approach = touching ? v_c : std::sqrt(v_meet * v_meet + 2.0 * a_b * gap_next);
   const double inf = std::numeric_limits<double>::infinity();
   // On y: aᵀy with a = n_q, between (−v_approach − n_qᵀq̇)/T and, touching, (v_c − n_qᵀq̇)/T.
   const double s_lo = (-v_approach - outward_now) / T;

@@ -1,7 +1,9 @@
 #include "surfctl/control/surface_task_controller.hpp"
+
 #include "surfctl/geometry/normal_reach.hpp"
 #include "surfctl/model/format.hpp"
 #include "surfctl/reference/path_lifting.hpp"
+#include "surfctl/reference/touchdown.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +30,13 @@ void TaskPlan::validate(int dof) const {
                                 std::to_string(dof));
   }
   if (!q_target.allFinite()) throw std::invalid_argument("TaskPlan: q_target must be finite");
+  if (q_above.size() != 0 && (q_above.size() != dof || !q_above.allFinite())) {
+    throw std::invalid_argument("TaskPlan: q_above has " + std::to_string(q_above.size()) +
+                                " entries or is not finite; expected empty or " + std::to_string(dof) + " finite entries");
+  }
+  if (!(above_radius > 0.0) || !std::isfinite(above_radius)) {
+    throw std::invalid_argument("TaskPlan: above_radius = " + std::to_string(above_radius) + ", expected a finite value > 0");
+  }
   auto positive = [](const char* field, double v) {
     if (!std::isfinite(v) || v <= 0.0) {
       throw std::invalid_argument(std::string("TaskPlan: ") + field + " = " + formatNumber(v) +
@@ -127,6 +136,13 @@ SurfaceTaskController::SurfaceTaskController(std::shared_ptr<const RobotModel> m
   model_->forwardKinematics(data_, task_.q_target);
   x_target_ = model_->toolPoint(data_);
   diag_.x_d = x_target_;
+  if (task_.q_above.size() != 0) {
+    model_->forwardKinematics(data_, task_.q_above);
+    x_above_ = model_->toolPoint(data_);
+    diag_.above = true;
+    diag_.q_d = task_.q_above;
+    diag_.x_d = x_above_;
+  }
   if (task_.path && task_.surface_path) {
     // The arc length of the target curve, for path_progress: 1000 chords are within ~1e-6
     // of the length of a smooth curve whose curvature radius is above a few mm.
@@ -216,6 +232,11 @@ void SurfaceTaskController::reset(double t0) {
   diag_.mode = NavigationMode::A;
   diag_.approach_timed_out = false;
   diag_.move = -1;
+  diag_.above = task_.q_above.size() != 0;
+  diag_.hover_abandoned = false;
+  hover_best_V_ = std::numeric_limits<double>::infinity();
+  hover_best_t_ = t0;
+  hover_started_ = false;
   phase_start_ = t0;
   if (force_.enabled()) {
     force_.reset();
@@ -276,6 +297,27 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
   }
   d.mode = modes_.mode();
 
+  // The soft touch-down: the destination moves on from the hover point once the tool is there,
+  // or once the approach has entered the belt anyway (then it presses where it is).
+  // A hover point the approach cannot reach (the barrier's field holds it in a minimum) is
+  // given up: the approach then heads for q_target as without one.
+  d.hover_abandoned = false;
+  if (d.above && hover_started_) {
+    const double V = dyn_.kinematic().navigation().last().V;  // the last step's, for this destination
+    if (!(std::isfinite(V) && V < hover_best_V_ * (1.0 - 1e-3)) && t - hover_best_t_ >= kHoverStallWindow) {
+      d.hover_abandoned = true;
+    } else if (std::isfinite(V) && V < hover_best_V_ * (1.0 - 1e-3)) {
+      hover_best_V_ = V;
+      hover_best_t_ = t;
+    }
+  }
+  if (d.above && (d.phase != TaskPhase::Approach || (tip - x_above_).norm() <= task_.above_radius ||
+                  modes_.mode() == NavigationMode::B || d.hover_abandoned)) {
+    d.above = false;
+  }
+  hover_started_ = true;  // from the next step on, last().V is of an evaluation towards the hover point
+  dyn_.kinematic().navigation().setHoverBarrier(d.above ? hoverInfluence(belt_) : 0.0);
+
   auto enter = [&](TaskPhase next) {
     d.phase = next;
     d.phase_changed = true;
@@ -334,10 +376,10 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
     task_.path->sample(ends_reversed ? task_.path->startTime() : task_.path->endTime(), d.q_d, d.qd_d, d.qdd_d);
     trackTarget(ends_reversed ? 0.0 : 1.0);
   } else {
-    d.q_d = task_.q_target;
+    d.q_d = d.above ? task_.q_above : task_.q_target;
     d.qd_d.setZero();
     d.qdd_d.setZero();
-    d.x_d = x_target_;
+    d.x_d = d.above ? x_above_ : x_target_;
     d.path_u = d.path_progress = 0.0;
   }
 }

@@ -16,6 +16,7 @@ const char* toString(NavigationFactor factor) {
     case NavigationFactor::Obstacle: return "obstacle clearance (beta_O)";
     case NavigationFactor::Belt: return "belt zone (beta_B)";
     case NavigationFactor::Border: return "belt zone border (beta_E)";
+    case NavigationFactor::Hover: return "hover barrier (beta_H)";
     case NavigationFactor::Denominator: return "gamma^kappa + beta <= 0";
   }
   return "unknown";
@@ -93,7 +94,7 @@ NavigationFunction::NavigationFunction(std::shared_ptr<const RobotModel> model, 
   }
   r0_sq_ = params_.workspace_margin * params_.workspace_margin * half_diag_sq;
 
-  const int max_factors = 4 + BorderInsets::kMax + main_.clearance.size();
+  const int max_factors = 5 + BorderInsets::kMax + main_.clearance.size();
   factor_value_.setZero(max_factors);
   factor_grad_.setZero(n, max_factors);
   factor_kind_.assign(static_cast<std::size_t>(max_factors), NavigationFactor::None);
@@ -172,6 +173,7 @@ const NavigationEvaluation& NavigationFunction::evaluateIn(Workspace& ws, Cleara
   distanceToGoal(ws, mode, q, q_d, qd_d, h, gamma, dgamma_dt);
   beltFactor(ws, mode, h);
   borderFactor(ws, mode);
+  hoverFactor(ws, mode);
   workspaceFactor(ws, q);
   jointLimitFactor(ws, q);
   if (params_.singularity_avoidance) {

@@ -362,6 +362,7 @@ DynamicControllerParams buildControllerParams(const ScenarioSpec& s) {
   set(p.rate_guard_margin, c.rate_guard_margin);
   set(p.rate_guard_change_margin, c.rate_guard_change_margin);
   p.period = s.plant.period;
+  p.contact_force_margin = s.task.max_force.value_or(kDefaultMaxForceRatio * s.task.desired_force) - s.task.desired_force;
   if (c.force_adaptation) {
     p.force_adaptation.enabled = true;
     p.force_adaptation.desired_force = s.task.desired_force;
@@ -559,8 +560,20 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
     }
   }
 
+  // The soft touch-down: hover above the first contact target (the landing of a nearest approach).
+  std::optional<SurfaceIkResult> hover;
+  std::string hover_problem;
+  if (s.task.touchdown == "above") {
+    hover_problem = hoverStartProblem(model, *belt, q0);
+    try {
+      if (hover_problem.empty()) hover = solveHoverAbove(model, scene, *belt, planned.landing ? *planned.landing : *target);
+    } catch (const std::exception& e) {
+      hover_problem = e.what();
+    }
+  }
   TaskPlan plan;
   plan.q_target = planned.landing ? planned.landing->q : target->q;
+  if (hover) plan.q_above = hover->q;
   for (const PlannedMove& m : planned.moves) {
     plan.moves.push_back(TaskMove{std::make_shared<JointTrajectory>(m.lifted.trajectory), m.route.path, m.hold});
   }
@@ -585,9 +598,20 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
     }
   }
   BodyModel body = buildBodyModel(s, model);
-  return BuiltScenario{std::move(model), std::move(scene), std::move(*belt), std::move(plan), std::move(q0),
-                       params, options, s.task.desired_force, s, std::move(*target), std::move(body), std::move(start),
-                       std::move(path), std::move(lifted), std::move(planned.landing), std::move(planned.moves)};
+  BuiltScenario built{std::move(model),   std::move(scene),          std::move(*belt),         std::move(plan),
+                      std::move(q0),      params,                    options,                  s.task.desired_force,
+                      s,                  std::move(*target),        std::move(body),          std::move(start),
+                      std::move(path),    std::move(lifted),         std::move(planned.landing), std::move(planned.moves),
+                      std::move(hover),   std::move(hover_problem)};
+  return built;
+}
+
+SummaryOptions BuiltScenario::summaryOptions() const {
+  SummaryOptions o;
+  o.desired_force = desired_force;
+  o.max_force = spec.task.max_force.value_or(0.0);
+  o.body_model = body.complete() ? BodyModelStatus::Complete : BodyModelStatus::Incomplete;
+  return o;
 }
 
 BuiltScenario loadScenario(const std::string& name_or_path) { return buildScenario(readScenario(name_or_path)); }

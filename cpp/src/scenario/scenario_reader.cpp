@@ -323,8 +323,8 @@ std::vector<MoveSpec> parseMoves(const Context& c, const toml::node* node) {
 
 TaskSpec parseTask(const Context& c, const toml::node* node) {
   const Table t(c, "task", node,
-                {"start_tool_position", "start_joints", "target", "desired_force", "delta", "approach_timeout",
-                 "stabilize_duration", "track_settle", "approach", "moves", "path"});
+                {"start_tool_position", "start_joints", "target", "desired_force", "max_force", "delta", "approach_timeout",
+                 "stabilize_duration", "track_settle", "approach", "touchdown", "moves", "path"});
   TaskSpec s;
   if (t.has("start_tool_position")) s.start_tool_position = t.vector3Need("start_tool_position");
   s.start_joints = t.vectorOpt("start_joints");
@@ -338,11 +338,17 @@ TaskSpec parseTask(const Context& c, const toml::node* node) {
   const TaskSpec d;
   s.target = t.vector3Need("target");
   s.desired_force = t.numNeed("desired_force", Range::Positive);
+  s.max_force = t.numOpt("max_force", Range::Positive);
+  if (s.max_force && !(*s.max_force > s.desired_force)) {
+    c.fail("task.max_force", "got " + formatNumber(*s.max_force) + ", expected > task.desired_force = " +
+                                 formatNumber(s.desired_force) + " N");
+  }
   s.delta = t.numNeed("delta", Range::Positive);
   s.approach_timeout = t.num("approach_timeout", Range::Positive, d.approach_timeout);
   s.stabilize_duration = t.num("stabilize_duration", Range::Positive, d.stabilize_duration);
   s.track_settle = t.num("track_settle", Range::NonNegative, d.track_settle);
   s.approach = t.choice("approach", d.approach, {"direct", "nearest"});
+  s.touchdown = t.choice("touchdown", d.touchdown, {"above", "direct"});
   s.moves = parseMoves(c, t.find("moves"));
   if (const toml::node* path = t.find("path")) s.path = parsePath(c, path);
   return s;

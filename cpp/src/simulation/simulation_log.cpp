@@ -38,6 +38,7 @@ void Simulation::logRow(const Period& p) {
     const int k = log_.size;
     log_.time[k] = p.t;
     log_.phase[k] = static_cast<int>(d.phase);
+    log_.move[k] = d.move;
     log_.mode[k] = d.mode == NavigationMode::A ? 0 : 1;
     log_.status[k] = static_cast<int>(d.status);
     log_.q.col(k) = q_true_;

@@ -27,6 +27,7 @@ const char* toString(SimEventType type) {
     case SimEventType::ForceMismatchCleared: return "force_mismatch_cleared";
     case SimEventType::ForceUnreachable: return "force_unreachable";
     case SimEventType::ApproachStalled: return "approach_stalled";
+    case SimEventType::HoverAbandoned: return "hover_abandoned";
   }
   return "unknown";
 }
@@ -72,6 +73,13 @@ void Simulation::checkApproachProgress(const Period& p) {
   if (stall_reported_ || d.phase != TaskPhase::Approach || d.mode != NavigationMode::A) return;
   const double V = controller_->navigation().V;
   if (!std::isfinite(V)) return;
+  if (d.above != stall_above_) {
+    // A new destination (the hover point reached): a new V to descend.
+    stall_above_ = d.above;
+    stall_best_V_ = V;
+    stall_best_t_ = p.t;
+    return;
+  }
   if (V < stall_best_V_ * (1.0 - kApproachStallTolerance)) {
     stall_best_V_ = V;
     stall_best_t_ = p.t;
@@ -87,6 +95,7 @@ void Simulation::checkEvents(const Period& p) {
   const TaskDiagnostics& d = *p.diag;
   const int n = model_->dof();
   checkApproachProgress(p);
+  if (d.hover_abandoned) addEvent(SimEventType::HoverAbandoned, -1, (tool_true_ - controller_->hoverToolPoint()).norm(), false);
   if (d.phase_changed) addEvent(SimEventType::PhaseChange, static_cast<int>(d.phase), p.t, false);
   if (d.transition == ModeSwitch::Transition::EnteredBelt) {
     addEvent(SimEventType::ModeToB, -1, d.h, false);

@@ -145,9 +145,22 @@ class Simulation:
             except (RuntimeError, ValueError) as exc:
                 raise ScenarioError("task.path", f"the path cannot be tracked: {exc}", s.source) from None
 
+        # The soft touch-down: hover above the first contact target (the landing of a nearest approach).
+        self.hover = None
+        self.hover_problem = ""
+        if s.task.touchdown == "above":
+            self.hover_problem = _core.hover_start_problem(self.model, self.belt, self.q0)
+            try:
+                if not self.hover_problem:
+                    self.hover = _core.solve_hover_above(self.model, self.scene, self.belt,
+                                                         self.landing if self.landing is not None else self.target)
+            except (RuntimeError, ValueError) as exc:
+                self.hover_problem = str(exc)
         self.plan = _core.TaskPlan(q_target=self.q_target, approach_timeout=s.task.approach_timeout,
                                    stabilize_duration=s.task.stabilize_duration, track_settle=s.task.track_settle,
                                    path_laps=s.task.path.laps)
+        if self.hover is not None:
+            self.plan.q_above = np.array(self.hover.q)
         self.plan.moves = [_core.TaskMove(m["lifted"].trajectory, m["route"].path, m["hold"]) for m in self.moves]
         if self.lifted is not None:
             self.plan.path = self.lifted.trajectory
@@ -308,6 +321,9 @@ class Simulation:
             return (f"approach stalled: V = {e.value:.4g} has not fallen by 0.1 % for 2 s, the tool "
                     f"{e.bound:.3g} m from the destination (a local minimum of the navigation function, "
                     f"or a saddle the dynamics hold)")
+        if e.type == T.HOVER_ABANDONED:
+            return (f"hover point given up {e.value:.3g} m away (V held still for 1 s with the hover barrier): "
+                    f"the tool touches down directly")
         if e.type == T.COLLISION:
             parts = self._sim.collision_description(e)
             return collision_name(e.index) + (f": {parts}" if parts else "")
@@ -327,6 +343,8 @@ class Simulation:
             "position_lower": np.asarray(lower).tolist(), "position_upper": np.asarray(upper).tolist(),
             "events": self.events, "contact_step": self.contact_step, "mode_switch_step": self.mode_switch_step,
             "finished": self.finished, "stopped": self.stopped, "stop_reason": self.stop_reason,
+            "dropped_events": int(self._sim.dropped_events), "moves": len(self.moves), "max_force": s.max_force,
+            "touchdown": self.touchdown_description(),
             "wall_time": self.wall_time, "setup_time": self.setup_time, "desired_force": s.task.desired_force,
             "delta": s.task.delta, "eps_d": s.eps_d, "stiffness": s.surface.stiffness,
             "plant": s.plant.type, "controller": s.controller.type, "nav_form": s.controller.nav_form,
@@ -337,6 +355,15 @@ class Simulation:
             "scenario_spec": s.to_dict(),  # the whole resolved scenario: a saved log can be replayed
         }
         return Log(arrays, meta)
+
+    def touchdown_description(self) -> str:
+        """How the tool touches down: from a hover point above the target, or where it meets the belt."""
+        if self.hover is not None:
+            return (f"above: from a hover point {_format.number(_core.hover_gap(self.belt), 4)} m above the "
+                    f"first contact target")
+        if self.scenario.task.touchdown == "above":
+            return f"direct: no feasible hover configuration ({self.hover_problem})"
+        return "direct: where the approach meets the belt (task.touchdown = \"direct\")"
 
     def describe_setup(self) -> str:
         """What the set-up resolved: start, target, margins, the path (for `surfctl check`)."""
@@ -363,6 +390,7 @@ class Simulation:
                      f"{np.array2string(np.asarray(t.tip_target), **np_fmt)} m")
         lines.append(f"  joint margin {t.min_joint_margin:.3f} rad, clearance {t.min_clearance:.3f} m "
                      f"({t.min_clearance_pair}), position error {t.position_error:.2e} m")
+        lines.append(f"touch-down: {self.touchdown_description()}")
         if self.landing is not None:
             where = np.array2string(np.asarray(self.landing.params), **np_fmt)
             lines.append(f"landing (approach = nearest): (s1, s2) = {where}")

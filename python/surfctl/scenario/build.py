@@ -191,6 +191,7 @@ def build_params(s: Scenario) -> _core.DynamicControllerParams:
         fa = p.force_adaptation
         fa.enabled, fa.desired_force, fa.stiffness = True, s.task.desired_force, s.surface.stiffness
         p.force_adaptation = fa
+    p.contact_force_margin = s.max_force - s.task.desired_force  # the touch-down's speed bound (docs/force.md §7)
     try:
         p.validate()
     except ValueError as exc:

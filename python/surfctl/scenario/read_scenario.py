@@ -18,7 +18,7 @@ from ..errors import ScenarioError
 from .read_control_points import control_points_from_file, control_points_from_toml
 from .read_faults import read_faults, read_force_monitor
 from .spec import (
-    APPROACHES, TIME_SCALINGS, CONTROLLER_TYPES, CROSS_TERMS, FIELD_RATES, GYROSCOPIC_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec, MoveSpec,
+    APPROACHES, TOUCHDOWNS, TIME_SCALINGS, CONTROLLER_TYPES, CROSS_TERMS, FIELD_RATES, GYROSCOPIC_TERMS, NAV_FORMS, PATH_TYPES, PLANT_TYPES, SURFACE_TYPES, BodySphereSpec, ControllerSpec, MoveSpec,
     ObstacleSpec,
     PathSpec, PlantSpec, RegionSpec, RobotSpec, Scenario, SensorSpec, SimulationSpec, SurfaceSpec, TaskSpec,
     check_consistency,
@@ -265,8 +265,9 @@ def _read_moves(data: Any, source: Optional[str]) -> Tuple[MoveSpec, ...]:
 
 
 def _read_task(data: Any, source: Optional[str]) -> TaskSpec:
-    t = Table("task", data, source, ("start_tool_position", "start_joints", "target", "desired_force", "delta",
-                                      "approach_timeout", "stabilize_duration", "track_settle", "approach", "moves",
+    t = Table("task", data, source, ("start_tool_position", "start_joints", "target", "desired_force", "max_force",
+                                      "delta",
+                                      "approach_timeout", "stabilize_duration", "track_settle", "approach", "touchdown", "moves",
                                       "path"))
     start_pos = t.get("start_tool_position", vector, None, 3)
     start_q = t.get("start_joints", vector)
@@ -277,13 +278,19 @@ def _read_task(data: Any, source: Optional[str]) -> TaskSpec:
         raise ScenarioError("task.start_joints", "given together with task.start_tool_position; expected one of the "
                             "two", source)
     d = TaskSpec(target=(0.0, 0.0, 0.0), desired_force=1.0, delta=1.0)
+    desired_force = t.need("desired_force", positive)
+    max_force = t.get("max_force", positive)
+    if max_force is not None and not max_force > desired_force:
+        raise ScenarioError("task.max_force", f"got {_format.number(max_force)}, expected > task.desired_force = "
+                            f"{_format.number(desired_force)} N", source)
     return TaskSpec(
-        target=t.need("target", vector, 3), desired_force=t.need("desired_force", positive),
+        target=t.need("target", vector, 3), desired_force=desired_force, max_force=max_force,
         delta=t.need("delta", positive), start_tool_position=start_pos, start_joints=start_q,
         approach_timeout=t.get("approach_timeout", positive, d.approach_timeout),
         stabilize_duration=t.get("stabilize_duration", positive, d.stabilize_duration),
         track_settle=t.get("track_settle", non_negative, d.track_settle),
         approach=t.get("approach", choice, d.approach, APPROACHES),
+        touchdown=t.get("touchdown", choice, d.touchdown, TOUCHDOWNS),
         moves=_read_moves(t.data["moves"], source) if t.has("moves") else (),
         path=_read_path(t.data["path"], source) if t.has("path") else PathSpec(type="none"),
     )

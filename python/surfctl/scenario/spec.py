@@ -15,10 +15,13 @@ from typing import Any, Dict, Optional, Sequence, Tuple, Union, get_args, get_or
 from .. import _format
 from ..errors import ScenarioError
 
+#: task.max_force's default, a multiple of F_d (docs/force.md §7; C++ kDefaultMaxForceRatio).
+MAX_FORCE_RATIO = 1.5
+
 __all__ = [
     "Scenario", "RobotSpec", "BodySphereSpec", "SurfaceSpec", "ObstacleSpec", "RegionSpec", "PathSpec", "MoveSpec", "TaskSpec", "ControllerSpec",
     "PlantSpec", "SensorSpec", "SimulationSpec", "SensorFaultSpec", "PlantMismatchSpec", "PushSpec", "FaultSpec",
-    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "TIME_SCALINGS", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS", "FIELD_RATES", "GYROSCOPIC_TERMS",
+    "ForceMonitorSpec", "SURFACE_TYPES", "PATH_TYPES", "APPROACHES", "TOUCHDOWNS", "TIME_SCALINGS", "CONTROLLER_TYPES", "PLANT_TYPES", "NAV_FORMS", "CROSS_TERMS", "FIELD_RATES", "GYROSCOPIC_TERMS",
     "check_choices", "check_consistency",
 ]
 
@@ -130,12 +133,16 @@ class TaskSpec:
     target: Vec3                             #: world point, projected onto the surface
     desired_force: float                     #: F_d, N (eps_d = F_d / K_e)
     delta: float                             #: belt half width, m
+    #: F_max, N: the largest normal force allowed from first contact on (> F_d); None = 1.5 F_d
+    #: (MAX_FORCE_RATIO, docs/force.md §7)
+    max_force: Optional[float] = None
     start_tool_position: Optional[Vec3] = None
     start_joints: Optional[Tuple[float, ...]] = None
     approach_timeout: float = 30.0           #: s
     stabilize_duration: float = 4.0          #: s
     track_settle: float = 1.0                #: s
     approach: str = "direct"                 #: direct | nearest (land nearest the start, then move to the target)
+    touchdown: str = "above"                 #: above (a soft touch-down from a hover point) | direct (the paper's)
     moves: Tuple[MoveSpec, ...] = ()         #: after the stabilization, before the path
     path: PathSpec = field(default_factory=PathSpec)
 
@@ -265,6 +272,12 @@ class Scenario:
         """The desired penetration eps_d = F_d / K_e (m)."""
         return self.task.desired_force / self.surface.stiffness
 
+    @property
+    def max_force(self) -> float:
+        """F_max, N: task.max_force, or MAX_FORCE_RATIO x F_d when the file does not set it."""
+        t = self.task
+        return float(t.max_force) if t.max_force is not None else MAX_FORCE_RATIO * float(t.desired_force)
+
     def with_overrides(self, *, plant: Optional[str] = None, controller: Optional[str] = None,
                        nav_form: Optional[str] = None, cross_term: Optional[str] = None,
                        max_duration: Optional[float] = None) -> "Scenario":
@@ -321,6 +334,7 @@ class Scenario:
 SURFACE_TYPES = ("ellipsoid", "sphere", "plane", "cylinder", "bspline")
 PATH_TYPES = ("ellipse", "raster", "none")
 APPROACHES = ("direct", "nearest")
+TOUCHDOWNS = ("above", "direct")
 TIME_SCALINGS = ("uniform", "rate_aware")
 CONTROLLER_TYPES = ("dynamic", "kinematic")
 PLANT_TYPES = ("ode", "double_integrator", "kinematic")
@@ -341,6 +355,7 @@ def check_choices(s: Scenario) -> None:
     for path, value, allowed in (
             ("surface.type", s.surface.type, SURFACE_TYPES), ("task.path.type", s.task.path.type, PATH_TYPES),
             ("task.approach", s.task.approach, APPROACHES),
+            ("task.touchdown", s.task.touchdown, TOUCHDOWNS),
             ("task.path.time_scaling", s.task.path.time_scaling, TIME_SCALINGS), ("controller.type", s.controller.type, CONTROLLER_TYPES),
             ("controller.nav_form", s.controller.nav_form, NAV_FORMS),
             ("controller.cross_term", s.controller.cross_term, CROSS_TERMS),

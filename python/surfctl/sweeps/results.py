@@ -30,8 +30,9 @@ __all__ = ["STATUSES", "SUMMARY_COLUMNS", "WALL_CLOCK_COLUMNS", "columns", "make
            "done_rows", "write_csv", "read_csv", "format_report", "check_sweep_directory"]
 
 STATUSES = ("ran", "refused", "crashed")
-#: The summary's keys that are one value each (claims and the per-link body model stay in summary.json).
-SUMMARY_COLUMNS = tuple(k for k in SUMMARY_KEYS if k not in ("claims", "body_model", "passed"))
+#: The summary's keys that are one value each (claims, the per-move list and the per-link body model stay in
+#: summary.json; each move's claim has its own column).
+SUMMARY_COLUMNS = tuple(k for k in SUMMARY_KEYS if k not in ("claims", "body_model", "passed", "moves"))
 #: Measurements of the machine, not of the run.
 WALL_CLOCK_COLUMNS = ("wall_time", "realtime_factor", "controller_step_us_median", "variant_wall_time")
 

@@ -78,11 +78,14 @@ struct Case {
   NavigationMode mode;
   NavigationForm form;
   bool plane_border = false;  // a plane patch with the tip near its border
+  bool hover = false;         // mode A with the hover barrier, the tip within its influence outside g2
 };
 
 void checkGradients(const Case& c, int wanted) {
   RobotModel model = placedPa10();
-  std::mt19937 rng(c.mode == NavigationMode::A ? 21 : 22);
+  std::mt19937 rng(c.hover ? 23 : c.mode == NavigationMode::A ? 21 : 22);
+  const double d_hover = 0.5 * std::max(kDelta, 0.02);  // hoverInfluence of the paper's belt
+  std::uniform_real_distribution<double> hover_level(2.0 * kDelta + 0.05 * d_hover, 2.0 * kDelta + 0.95 * d_hover);
   std::normal_distribution<double> n(0.0, 1.0);
   std::uniform_real_distribution<double> level(0.15 * kDelta, 1.85 * kDelta);
   int checked = 0, attempts = 0, singular_checked = 0;
@@ -97,10 +100,11 @@ void checkGradients(const Case& c, int wanted) {
     }
     std::shared_ptr<const Surface> surface =
         c.plane_border ? std::shared_ptr<const Surface>(planeAtLevel(model, q, level(rng), kDelta * (0.05 + 0.9 * std::abs(std::tanh(n(rng)))), rng))
-                       : std::shared_ptr<const Surface>(surfaceAtLevel(model, q, level(rng), rng));
+                       : std::shared_ptr<const Surface>(surfaceAtLevel(model, q, c.hover ? hover_level(rng) : level(rng), rng));
     NavigationParams params;
     params.form = c.form;
     NavigationFunction nav(model, obstacleScene(model, surface), BeltZone(*surface, kDelta, kEpsD, kTip), params);
+    if (c.hover) nav.setHoverBarrier(d_hover);
     const NavigationEvaluation e = nav.evaluate(c.mode, q, q_d, qd_d);
     if (!e.valid) continue;
     // Central differences with one Richardson step (O(h⁴)): near a boundary the log
@@ -141,12 +145,13 @@ void checkGradients(const Case& c, int wanted) {
   EXPECT_GE(checked, wanted) << "only " << checked << " valid configurations in " << attempts << " attempts";
   // β_s's gradient (∂w/∂q) is part of what was checked only where β_s < 1: mode A's draws
   // reach such configurations (6 of 50 measured), mode B's, near the surface, do not.
-  if (c.mode == NavigationMode::A) {
+  if (c.mode == NavigationMode::A && !c.hover) {
     EXPECT_GE(singular_checked, 3) << "too few configurations near a singularity";
   }
-  std::printf("[ gradient ] mode %s form %s%s: %d configurations (%d with beta_s < 1), worst relative error %.2e\n",
+  std::printf("[ gradient ] mode %s form %s%s%s: %d configurations (%d with beta_s < 1), worst relative error %.2e\n",
               c.mode == NavigationMode::A ? "A" : "B", c.form == NavigationForm::Paper ? "paper" : "R-K",
-              c.plane_border ? " (plane patch, tip near its border)" : "", checked, singular_checked, worst);
+              c.plane_border ? " (plane patch, tip near its border)" : "", c.hover ? " (hover barrier)" : "", checked,
+              singular_checked, worst);
 }
 
 TEST(NavigationFunction, GradientModeARimonKoditschek) { checkGradients({NavigationMode::A, NavigationForm::RimonKoditschek}, 50); }
@@ -155,6 +160,46 @@ TEST(NavigationFunction, GradientModeAPaperForm) { checkGradients({NavigationMod
 TEST(NavigationFunction, GradientModeBPaperForm) { checkGradients({NavigationMode::B, NavigationForm::Paper}, 50); }
 TEST(NavigationFunction, GradientModeBNearAPlaneBorder) {
   checkGradients({NavigationMode::B, NavigationForm::RimonKoditschek, true}, 30);
+}
+
+TEST(NavigationFunction, GradientModeAWithTheHoverBarrier) {
+  checkGradients({NavigationMode::A, NavigationForm::RimonKoditschek, false, true}, 30);
+}
+
+// β_H: invalid on the belt's side of g2 (reported as the hover factor), exactly 1 (the field
+// bit for bit that without it) from d_H outside g2, absent in mode B.
+TEST(NavigationFunction, HoverBarrierGuardsTheBeltAndVanishesBeyondItsInfluence) {
+  RobotModel model = placedPa10();
+  std::mt19937 rng(31);
+  const double d_hover = 0.5 * std::max(kDelta, 0.02);
+  const Eigen::VectorXd q = test::randomConfiguration(model, rng, 0.08);
+  const Eigen::VectorXd q_d = q + 0.1 * Eigen::VectorXd::Ones(7), zero = Eigen::VectorXd::Zero(7);
+  auto build = [&](double h) {
+    std::shared_ptr<const Surface> surface = surfaceAtLevel(model, q, h, rng);
+    return NavigationFunction(model, obstacleScene(model, surface), BeltZone(*surface, kDelta, kEpsD, kTip));
+  };
+  NavigationFunction inside = build(1.5 * kDelta);  // in the belt's outer half
+  inside.setHoverBarrier(d_hover);
+  const NavigationEvaluation a = inside.evaluate(NavigationMode::A, q, q_d, zero);
+  EXPECT_FALSE(a.valid);
+  EXPECT_EQ(a.violated, NavigationFactor::Hover);
+  EXPECT_TRUE(inside.evaluate(NavigationMode::B, q, q_d, zero).valid) << "no hover barrier in mode B";
+  inside.setHoverBarrier(0.0);
+  EXPECT_TRUE(inside.evaluate(NavigationMode::A, q, q_d, zero).valid);
+
+  NavigationFunction beyond = build(2.0 * kDelta + 1.2 * d_hover);
+  const NavigationEvaluation without = beyond.evaluate(NavigationMode::A, q, q_d, zero);
+  const double V = without.V;
+  const Eigen::VectorXd grad = without.grad;
+  beyond.setHoverBarrier(d_hover);
+  const NavigationEvaluation with = beyond.evaluate(NavigationMode::A, q, q_d, zero);
+  EXPECT_EQ(with.V, V);
+  EXPECT_EQ(with.grad, grad);
+
+  NavigationFunction near = build(2.0 * kDelta + 0.5 * d_hover);
+  const double V_free = near.evaluate(NavigationMode::A, q, q_d, zero).V;
+  near.setHoverBarrier(d_hover);
+  EXPECT_GT(near.evaluate(NavigationMode::A, q, q_d, zero).V, V_free) << "within d_H the barrier raises V";
 }
 
 TEST(NavigationFunction, BorderFactorBoundsModeBAndReportsTheEdge) {

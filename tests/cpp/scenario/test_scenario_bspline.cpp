@@ -163,7 +163,7 @@ TEST(BSplineScenario, PanelRunMeetsEveryClaim) {
   const BuiltScenario b = buildScenario(readScenarioFile(test::dataPath("panel.toml")));
   Simulation sim(b.model, b.scene, b.belt, b.plan, b.params, b.options, b.q0);
   sim.run();
-  const RunSummary summary = summarizeRun(sim, b.desired_force, b.body.complete());
+  const RunSummary summary = summarizeRun(sim, b.summaryOptions());
   std::printf("[measured] panel: %d steps, max rate ratio %.4f, stabilization error %.3g m, force %.4f N, "
               "track error %.3g m, track force %.4f N\n",
               sim.log().size, summary.max_joint_velocity_ratio, summary.stabilize_final_position_error,

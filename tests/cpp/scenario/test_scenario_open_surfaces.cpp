@@ -64,7 +64,7 @@ TEST(OpenSurfaceRun, ApproachOverAWallsEdgeKeepsTheRatesAndReachesTheBelt) {
   const BuiltScenario b = buildScenario(wallSpec());
   Simulation sim(b.model, b.scene, b.belt, b.plan, b.params, b.options, b.q0);
   sim.run();
-  const RunSummary summary = summarizeRun(sim, b.desired_force);
+  const RunSummary summary = summarizeRun(sim, b.summaryOptions());
   std::printf("[measured] plane wall: stop '%s', max rate ratio %.4f, stabilization error %.3g m, force %.4f N\n",
               sim.stopReason().c_str(), summary.max_joint_velocity_ratio, summary.stabilize_final_position_error,
               summary.stabilize_force_mean);

@@ -100,12 +100,13 @@ TEST(FieldRateOnThePaperRun, ForwardAndCentralAgainstAFineCentralDifference) {
     if (rate == FieldRate::Central && eps == 1e-4) central = e;
   }
   // Regression bounds near the measured values (docs/navigation.md §3): the default, and the
-  // central difference at the step it had before (1e-4 s).
+  // central difference at the step it had before (1e-4 s). The max is the soft touch-down's
+  // change of destination at the hover point (measured 3.94e-4 and 1.13e-4).
   EXPECT_LT(forward.p99, 5e-5);
-  EXPECT_LT(forward.max, 3e-4);
+  EXPECT_LT(forward.max, 4.5e-4);
   EXPECT_LE(forward.kink_rows, 2);
   EXPECT_LT(central.p99, 3e-6);
-  EXPECT_LT(central.max, 1e-4);
+  EXPECT_LT(central.max, 1.3e-4);
   EXPECT_LE(central.kink_rows, 2);
 }
 

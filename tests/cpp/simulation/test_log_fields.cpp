@@ -16,7 +16,7 @@ TEST(LogFields, EachFieldOnceWithUnitAndMeaning) {
     EXPECT_NE(f.unit, nullptr);
     EXPECT_GT(std::string(f.doc).size(), 5u) << f.name;
   }
-  EXPECT_EQ(names.size(), 34u);  // + max_substep_velocity_ratio (the plant's sub-steps), eps_d, stiffness_estimate and stiffness_std_error (the force loop)
+  EXPECT_EQ(names.size(), 35u);  // + max_substep_velocity_ratio (the plant's sub-steps), eps_d, stiffness_estimate and stiffness_std_error (the force loop), move
   EXPECT_EQ(std::string(kSimulationLogFields[0].name), "time");
 }
 

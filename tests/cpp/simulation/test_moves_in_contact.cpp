@@ -44,7 +44,7 @@ MoveRun runMoves(const BuiltScenario& built) {
   sim->run();
   EXPECT_TRUE(sim->finished()) << sim->stopReason();
   MoveRun r;
-  r.summary = summarizeRun(*sim, built.desired_force);
+  r.summary = summarizeRun(*sim, built.summaryOptions());
   r.contact_step = sim->contactStep();
   const SimulationLog& log = sim->log();
   int last_move = -1, last_stabilize = -1;
@@ -179,7 +179,7 @@ TEST(MovesInContact, NearestApproachLandsNearTheStartThenMovesToTheTarget) {
         << e.what();
   }
   EXPECT_GE(r.contact_step, 0);
-  EXPECT_LE(r.contact_step, 110);     // measured 94 (the direct approach from the paper's start: 934)
+  EXPECT_LE(r.contact_step, 190);     // measured 168 from above the landing (the direct approach from the paper's start: 934)
   EXPECT_LE(r.landing_error, 0.002);  // it stabilized at the nearest point first
   EXPECT_LE(r.end_error, 0.002);      // and reached the target
   EXPECT_LE(r.max_force_deviation, 0.1 * spec.task.desired_force);
@@ -197,7 +197,7 @@ TEST(MovesInContact, TheWholeChainNearestLandingMoveThenThePathWithItsLeadIn) {
   auto sim = makeSimulation(built);
   sim->run();
   ASSERT_TRUE(sim->finished()) << sim->stopReason();
-  const RunSummary summary = summarizeRun(*sim, built.desired_force);
+  const RunSummary summary = summarizeRun(*sim, built.summaryOptions());
   std::printf("whole chain: contact at step %d, track error initial %.4f m, second half max %.2e m, track force "
               "mean %.5f N\n", summary.contact_step, summary.track_error_initial, summary.track_error_max_second_half,
               summary.track_force_mean);

@@ -23,7 +23,7 @@ TEST(PaperLoopNearO1, RateAwareLoopPassingO1KeepsEveryClaimAndTracksFrom019m) {
   auto sim = makeSimulation(built);
   sim->run();
   ASSERT_TRUE(sim->finished()) << sim->stopReason();
-  const RunSummary s = summarizeRun(*sim, built.desired_force);
+  const RunSummary s = summarizeRun(*sim, built.summaryOptions());
   const SimulationLog& log = sim->log();
   double obstacle = INFINITY;
   for (int k = 0; k < log.size; ++k) obstacle = std::min(obstacle, log.min_obstacle_clearance[k]);

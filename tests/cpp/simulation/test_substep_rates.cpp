@@ -43,7 +43,7 @@ TEST(SubstepRates, TheSubstepMaximumBoundsTheSampledRatesAndIsTheSummarysFigure)
     substep = std::max(substep, log.max_substep_velocity_ratio[k]);
     above = std::max(above, log.max_substep_velocity_ratio[k] - log.max_velocity_ratio[k]);
   }
-  const RunSummary summary = summarizeRun(sim, s.desired_force);
+  const RunSummary summary = summarizeRun(sim, s.summaryOptions());
   EXPECT_EQ(summary.max_joint_velocity_ratio, substep);
   EXPECT_LE(substep, 0.99);   // the paper's approach runs saturated at (1 − 2 %) u_max: measured 0.9804
   EXPECT_GT(above, 0.0);      // the sub-steps see rates the 400 Hz samples do not
@@ -64,8 +64,8 @@ TEST(SubstepRates, UnloggedPeriodsStillCount) {
     for (int k = 7 * j; k < std::min(7 * j + 7, kSteps); ++k) expected = std::max(expected, a.log().max_substep_velocity_ratio[k]);
     ASSERT_EQ(b.log().max_substep_velocity_ratio[j], expected) << "row " << j;
   }
-  EXPECT_EQ(summarizeRun(a, every.desired_force).max_joint_velocity_ratio,
-            summarizeRun(b, sparse.desired_force).max_joint_velocity_ratio);
+  EXPECT_EQ(summarizeRun(a, every.summaryOptions()).max_joint_velocity_ratio,
+            summarizeRun(b, sparse.summaryOptions()).max_joint_velocity_ratio);
 }
 
 TEST(SubstepRates, ACrossingAtTheSubstepsIsAnEventAndFailsTheClaim) {
@@ -75,7 +75,7 @@ TEST(SubstepRates, ACrossingAtTheSubstepsIsAnEventAndFailsTheClaim) {
   s.params.rate_guard = false;
   Simulation sim(s.model, s.scene, s.belt, s.plan, s.params, s.options, s.q0);
   sim.run();
-  const RunSummary summary = summarizeRun(sim, s.desired_force);
+  const RunSummary summary = summarizeRun(sim, s.summaryOptions());
   EXPECT_GT(summary.max_joint_velocity_ratio, 1.0);
   const auto claim = std::find_if(summary.claims.begin(), summary.claims.end(),
                                   [](const Claim& c) { return c.name == "max_joint_velocity_ratio"; });

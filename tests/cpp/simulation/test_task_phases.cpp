@@ -81,7 +81,7 @@ TEST(TaskPhases, WithoutAPathStabilizeIsFollowedByDone) {
   EXPECT_GT(span(sim.log(), TaskPhase::Stabilize).count(), 0);
   // Without a path both tracking claims are n/a (NaN), not failed; the obstacles and regions
   // are still there, so their claims apply. The same rule as surfctl.summarize.
-  const RunSummary summary = summarizeRun(sim, s.desired_force);
+  const RunSummary summary = summarizeRun(sim, s.summaryOptions());
   for (const Claim& c : summary.claims) {
     const bool tracking = c.name == "track_error_max_second_half" || c.name == "track_force_mean";
     EXPECT_EQ(c.status == ClaimStatus::NotApplicable, tracking) << c.name << ": " << toString(c.status);

@@ -122,7 +122,7 @@ TrackingRun runTracking(const ScenarioSpec& spec) {
   sim->run();
   EXPECT_TRUE(sim->finished()) << sim->stopReason();
   TrackingRun r;
-  r.summary = summarizeRun(*sim, built.desired_force);
+  r.summary = summarizeRun(*sim, built.summaryOptions());
   const SimulationLog& log = sim->log();
   const SurfacePath& path = *built.path;
   const double r_merge = spec.task.path.lead_in;

@@ -79,6 +79,11 @@ struct DynamicControllerParams {
   double contact_stiffness = 0.0;
   double contact_damping = 0.0;
   double contact_braking = 2.0;    ///< a_b (m/s², > 0): the deceleration of the approach profile
+  /// ΔF (N, ≥ 0; 0 = none): the force the touch-down may add to F_d, F_max − F_d (task.max_force).
+  /// With K_e set it bounds the speed at which the tool meets the surface (the end of the
+  /// braking profile) by v_F = ΔF / √(K_e m_N), m_N = 1/(n_qᵀ M⁻¹ n_q) the arm's mass along the
+  /// normal at the tip: a mass m_N meeting a spring K_e at v_F overshoots by ΔF (docs/force.md §7).
+  double contact_force_margin = 0.0;
   /// The outer force loop of SurfaceTaskController (docs/force.md); off by default.
   ForceAdaptationParams force_adaptation;
   void validate() const;

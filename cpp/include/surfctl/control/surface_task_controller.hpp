@@ -35,6 +35,14 @@ struct TaskMove {
 
 struct TaskPlan {
   Eigen::VectorXd q_target;               ///< destination on g' (e.g. from solveSurfaceTarget)
+  /// The hover configuration of a soft touch-down (reference/touchdown.hpp; optional, empty =
+  /// touch down wherever the approach meets the belt, the paper's method): the approach first
+  /// heads for it — the tool above q_target's contact point, outside the belt, its axis along
+  /// −N — and once the tool point is within above_radius of its tool point the destination
+  /// becomes q_target, so the tool descends onto its target instead of landing where the
+  /// approach crosses the belt (docs/force.md §7).
+  Eigen::VectorXd q_above;
+  double above_radius = 0.01;             ///< m, > 0
   double approach_timeout = 30.0;         ///< s to enter the belt zone, else the task fails
   double stabilize_duration = 4.0;        ///< s of point stabilization in mode B
   /// Moves in contact after the stabilization, in order (Move phase); each starts where the
@@ -66,6 +74,10 @@ struct TaskPlan {
   void validate(int dof) const;
 };
 
+/// s: while the approach heads for its hover point, V that has not fallen by 0.1 % of its best
+/// value for this long gives the hover up (the tool then touches down directly).
+constexpr double kHoverStallWindow = 1.0;
+
 struct TaskDiagnostics {
   TaskPhase phase = TaskPhase::Approach;
   NavigationMode mode = NavigationMode::A;
@@ -81,6 +93,11 @@ struct TaskDiagnostics {
   Eigen::Vector3d x_d = Eigen::Vector3d::Zero();
   double path_u = 0.0;         ///< the path parameter u(t) of the reference (0 before Track)
   int move = -1;               ///< the move under way (index into TaskPlan::moves), -1 outside Move
+  /// The approach heads for the hover configuration (TaskPlan::q_above) and has not reached it.
+  bool above = false;
+  /// The approach gave the hover point up (V held still for kHoverStallWindow: a minimum of
+  /// the field with the hover barrier) and heads for q_target directly since this step.
+  bool hover_abandoned = false;
   double path_progress = 0.0;  ///< arc length of g' from u = 0 to path_u over the path's length
   ControlStatus status = ControlStatus::Ok;
 };
@@ -122,6 +139,8 @@ class SurfaceTaskController {
   const NavigationEvaluation& completeClearanceMinima() { return dyn_.kinematic().navigation().completeMinima(); }
   const KinematicOutput& kinematicOutput() const { return dyn_.kinematic().last(); }
   const TaskPlan& task() const { return task_; }
+  /// The tool point at TaskPlan::q_above (zero without one).
+  const Eigen::Vector3d& hoverToolPoint() const { return x_above_; }
   const BeltZone& belt() const { return belt_; }
   const RobotModel& model() const { return *model_; }
   int dof() const { return model_->dof(); }
@@ -154,6 +173,9 @@ class SurfaceTaskController {
   double phase_start_ = 0.0;
   bool path_closed_ = false;  // the path ends where it starts (joint space): laps repeat it
   Eigen::Vector3d x_target_ = Eigen::Vector3d::Zero();  // the tool point at q_target
+  Eigen::Vector3d x_above_ = Eigen::Vector3d::Zero();   // the tool point at q_above (when given)
+  double hover_best_V_ = 0.0, hover_best_t_ = 0.0;       // the hover stage's progress (kHoverStallWindow)
+  bool hover_started_ = false;                           // a step towards the hover point has been evaluated
   // Cumulative arc length of the target curve on a uniform grid of u (built at construction,
   // read by interpolation per step: allocation-free).
   Eigen::VectorXd arc_;

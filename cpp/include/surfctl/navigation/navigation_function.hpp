@@ -16,6 +16,8 @@
 //   β_s  = s_1((w − w_min)/w_range), w = det(J_v J_vᵀ) of the tool's linear Jacobian
 //   β_O  = s_d(c_k) for each clearance c_k of ClearanceQuery (metres)
 //   β_B  = (δ² − (h − δ)²)/δ²
+//   β_H  = s_dH(h − 2δ) in mode A while a hover barrier is set (setHoverBarrier): the tip stays
+//          outside the belt's outer level g2 on its way to a hover point above the target
 // with the C² squashing s_d(c) = 1 − (1 − c/d)³ for c < d, 1 for c ≥ d (so only
 // boundaries nearer than d shape φ). ∇β = Σ_j ∇β_j ∏_{i≠j} β_i, with prefix/suffix
 // products (never dividing by a factor that may be 0).
@@ -41,7 +43,7 @@ enum class NavigationMode { A, B };
 enum class NavigationForm { RimonKoditschek, Paper };
 
 /// Which factor of β (for logs and for the reason of an invalid evaluation).
-enum class NavigationFactor { None, Workspace, JointLimits, Singularity, Obstacle, Belt, Border, Denominator };
+enum class NavigationFactor { None, Workspace, JointLimits, Singularity, Obstacle, Belt, Border, Hover, Denominator };
 const char* toString(NavigationFactor factor);
 
 struct NavigationParams {
@@ -150,6 +152,13 @@ class NavigationFunction {
   const std::optional<BeltZone>& belt() const { return belt_; }
   /// BeltZone::setEpsD on this function's belt (false without one). Allocation-free.
   bool setBeltDepth(double eps_d) noexcept { return belt_ && belt_->setEpsD(eps_d); }
+  /// The hover barrier β_H of mode A (docs/navigation.md §1): with influence d_H > 0 the tip is
+  /// kept outside the belt's outer level g2 (β_H = s_dH(h − 2δ)); 0 removes it. A task controller
+  /// sets it while the approach heads for a hover point outside the belt (TaskPlan::q_above),
+  /// where β_H = 1, so removing it there leaves φ unchanged. No effect without a belt or in
+  /// mode B. Allocation-free.
+  void setHoverBarrier(double influence) noexcept { hover_influence_ = influence > 0.0 ? influence : 0.0; }
+  double hoverBarrier() const { return hover_influence_; }
   /// BeltZone::setDepthBound on this function's belt (nothing without one; set-up only).
   void setBeltDepthBound(double bound) {
     if (belt_) belt_->setDepthBound(bound);
@@ -183,6 +192,7 @@ class NavigationFunction {
                       double& h, double& gamma, double& dgamma_dt);       // distance_to_goal.cpp: γ_A, γ_B
   void beltFactor(Workspace& ws, NavigationMode mode, double h);       // belt_factor.cpp: β_B
   void borderFactor(Workspace& ws, NavigationMode mode);               // border_factor.cpp: β_E
+  void hoverFactor(Workspace& ws, NavigationMode mode);                // hover_factor.cpp: β_H
   /// ∇_q of a function of the tip centre from its gradient g_p there: J_vᵀ g_p.
   void gradThroughTip(const RobotData& data, const Eigen::Vector3d& g_p, Eigen::VectorXd& out) const;
   void workspaceFactor(Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q);   // workspace_factor.cpp: β_A
@@ -196,6 +206,7 @@ class NavigationFunction {
   Workspace main_, probe_;
   MinimaPolicy minima_policy_ = MinimaPolicy::WithEvaluation;
   std::optional<BeltZone> belt_;
+  double hover_influence_ = 0.0;  // d_H of β_H; 0: no hover barrier
   NavigationParams params_;
   Eigen::VectorXd q0_;
   double r0_sq_ = 1.0;

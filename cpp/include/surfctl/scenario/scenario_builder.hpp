@@ -25,8 +25,10 @@
 #include "surfctl/reference/surface_ik.hpp"
 #include "surfctl/reference/surface_path.hpp"
 #include "surfctl/reference/surface_route.hpp"
+#include "surfctl/reference/touchdown.hpp"
 #include "surfctl/scenario/scenario_reader.hpp"
 #include "surfctl/scenario/scenario_spec.hpp"
+#include "surfctl/simulation/run_summary.hpp"
 #include "surfctl/simulation/simulation.hpp"
 
 namespace surfctl {
@@ -73,6 +75,13 @@ struct BuiltScenario {
   std::optional<SurfaceIkResult> landing;
   /// The moves of plan.moves, planned and lifted (the nearest approach's move to the target first).
   std::vector<PlannedMove> moves;
+  /// task.touchdown = "above": the hover configuration (plan.q_above = hover->q); none with
+  /// "direct", or when no feasible hover configuration exists (hover_problem says why: the
+  /// run then touches down directly).
+  std::optional<SurfaceIkResult> hover;
+  std::string hover_problem;
+  /// The bounds of the run's claims: F_d, task.max_force (or its default) and the body model's status.
+  SummaryOptions summaryOptions() const;
 };
 
 /// The longest run whose log may be pre-allocated, in control steps (setup_checks.MAX_RUN_STEPS).

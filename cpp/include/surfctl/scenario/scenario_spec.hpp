@@ -122,6 +122,9 @@ struct TaskSpec {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< world point, projected onto the surface
   double desired_force = 1.0;  ///< F_d, N (eps_d = F_d / K_e); required in a file
   double delta = 1.0;          ///< belt half width, m; required in a file
+  /// F_max, N: the largest normal force allowed from first contact on (> F_d); none = 1.5 F_d
+  /// (kDefaultMaxForceRatio, docs/force.md §7).
+  std::optional<double> max_force;
   std::optional<Eigen::Vector3d> start_tool_position;  ///< exactly one of the two starts is given
   std::optional<Eigen::VectorXd> start_joints;
   double approach_timeout = 30.0;    ///< s
@@ -130,6 +133,10 @@ struct TaskSpec {
   /// "direct": land at the target; "nearest": land at the surface point nearest the start,
   /// then move in contact to the target (an implicit first move, held stabilize_duration).
   std::string approach = "direct";
+  /// "above": a soft touch-down from a hover point above the first contact target
+  /// (reference/touchdown.hpp, docs/force.md §7); "direct": touch down where the approach meets
+  /// the belt (the paper's method).
+  std::string touchdown = "above";
   std::vector<MoveSpec> moves;       ///< after the stabilization, before the path
   PathSpec path;
 };

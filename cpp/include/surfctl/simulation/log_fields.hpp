@@ -11,6 +11,7 @@
 #define SURFCTL_SIMULATION_LOG_FIELDS(X)                                                                             \
   X(time, double, One, "s", "time at the start of the step")                                                         \
   X(phase, int, One, "", "task phase (TaskPhase)")                                                                   \
+  X(move, int, One, "", "the move under way (index into task.moves) in the Move phase; -1 outside it")            \
   X(mode, int, One, "", "navigation mode: 0 = A (approach), 1 = B (belt)")                                           \
   X(status, int, One, "", "controller status (ControlStatus)")                                                       \
   X(q, double, Dof, "rad or m", "joint positions")                                                                   \

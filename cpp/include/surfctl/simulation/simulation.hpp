@@ -84,6 +84,9 @@ enum class SimEventType {
   /// (approach_timeout still ends the run): it says why — a local minimum of the navigation
   /// function, or a saddle the dynamics hold (docs/navigation.md §5).
   ApproachStalled,
+  /// The approach gave its hover point up (TaskDiagnostics::hover_abandoned; value = the tool's
+  /// distance to the hover point, m): the tool touches down directly from where it is.
+  HoverAbandoned,
 };
 const char* toString(SimEventType type);
 
@@ -217,6 +220,7 @@ class Simulation {
   bool force_unreachable_ = false;  // the force loop's last unreachable flag (ForceUnreachable events)
   double stall_best_V_ = std::numeric_limits<double>::infinity(), stall_best_t_ = 0.0;  // ApproachStalled
   bool stall_reported_ = false;
+  bool stall_above_ = false;  // the destination V was measured against: the hover point (TaskPlan::q_above)
   int max_steps_ = 0;
 };
 
