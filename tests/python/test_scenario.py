@@ -60,10 +60,12 @@ def test_paper_scenario_loads(paper_dict):
 
 
 def test_unknown_name_and_missing_file(tmp_path):
-    with pytest.raises(ScenarioError, match="no scenario named"):
+    with pytest.raises(ScenarioError, match="^scenario: got 'no_such_scenario': no shipped scenario of that name"):
         load_scenario("no_such_scenario")
-    with pytest.raises(ScenarioError, match="does not exist"):
+    with pytest.raises(ScenarioError, match="^scenario: got .*missing.toml': no such file"):
         load_scenario(tmp_path / "missing.toml")
+    with pytest.raises(ScenarioError, match="which is a directory"):
+        load_scenario(tmp_path)
 
 
 def test_missing_required_fields(paper_dict):

@@ -15,10 +15,10 @@ import numpy as np
 
 from .. import _core
 from ..errors import ScenarioError
-from ..native.models import data_path
+from ..native.models import SHIPPED_ROBOTS, data_path, example_robot_urdfs
 from .spec import FaultSpec, ForceMonitorSpec, ObstacleSpec, Scenario, SensorFaultSpec, SurfaceSpec
 
-__all__ = ["rpy_matrix", "urdf_file", "build_model", "build_surface", "build_obstacle", "build_belt", "build_body_model",
+__all__ = ["rpy_matrix", "urdf_file", "missing_urdf_message", "example_robot_hint", "build_model", "build_surface", "build_obstacle", "build_belt", "build_body_model",
            "body_model_report", "build_scene",
            "build_params", "build_options", "build_faults", "build_force_monitor", "build_path", "build_destination",
            "build_lifting_options", "NAVIGATION_PARAMETERS", "KINEMATIC_PARAMETERS", "DYNAMIC_PARAMETERS"]
@@ -56,12 +56,27 @@ def urdf_file(s: Scenario) -> str:
     return str(data_path("pa10.urdf")) if s.robot.urdf == "pa10" else s.robot.urdf
 
 
+def missing_urdf_message(path: str, relative_to: str = "the scenario file") -> str:
+    """Why a URDF path is no robot, with the shipped robots' names and any matching example-robot-data file."""
+    what = "is a directory" if Path(path).is_dir() else "does not exist"
+    return (f"URDF file {path!r} {what}; expected a URDF file's path (relative to {relative_to}) or a shipped "
+            f"robot's name ({', '.join(repr(n) for n in SHIPPED_ROBOTS)})") + example_robot_hint(path)
+
+
+def example_robot_hint(name: str) -> str:
+    """"; example-robot-data has FILE, ..." for the URDF files of that package named like `name`, else ""."""
+    matches = example_robot_urdfs(Path(name).name)
+    if not matches:
+        return ""
+    return "; example-robot-data has " + ", ".join(str(m) for m in matches[:4]) + (" ..." if len(matches) > 4 else "")
+
+
 def build_model(s: Scenario) -> _core.RobotModel:
     """The RobotModel of the scenario: URDF chain, tool offset, base placement, limit overrides."""
     r = s.robot
     path = urdf_file(s)
-    if r.urdf != "pa10" and not Path(path).exists():
-        raise FileNotFoundError(f"URDF file {path!r} does not exist")
+    if r.urdf != "pa10" and not Path(path).is_file():
+        raise FileNotFoundError(missing_urdf_message(path))
     try:
         model = _core.RobotModel.from_urdf(path, r.base_link, r.tool_link, r.tool_offset)
     except ValueError as exc:

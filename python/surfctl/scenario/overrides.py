@@ -10,6 +10,10 @@ Keys are TOML dotted keys; an element of an array of tables is addressed by its 
 ``surface.stiffness``, ``task.path.radii_s1s2``, ``obstacles[1].center``. Values are TOML
 values (``3``, ``2.5``, ``true``, ``[0.4, -0.1, 0.1]``, ``"ode"``); a bare word that is not
 a TOML value is taken as a string, so ``plant.type=kinematic`` works unquoted.
+
+The Python API (``load_scenario``, ``parse_scenario``, ``surfctl.sweep``) takes overrides as
+:data:`Overrides`: a mapping of dotted keys to Python values, ``{"task.desired_force": 2.5}``,
+or the same as (key, value) pairs; :func:`as_overrides` turns either into the pairs.
 """
 from __future__ import annotations
 
@@ -17,7 +21,7 @@ import copy
 import json
 import re
 import sys
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 from .. import _format
 from ..errors import ScenarioError
@@ -28,11 +32,13 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python < 3.11
     import tomli as tomllib  # type: ignore[no-redef]
 
-__all__ = ["Override", "parse_key", "parse_value", "parse_assignment", "apply_overrides", "override_text",
+__all__ = ["Override", "Overrides", "as_overrides", "parse_key", "parse_value", "parse_assignment", "apply_overrides", "override_text",
            "assignment_argument"]
 
 #: One override: the dotted key and its value (a TOML value as Python: int, float, bool, str, list, dict).
 Override = Tuple[str, Any]
+#: Overrides as the Python API takes them: ``{key: value}``, or ``[(key, value), ...]``.
+Overrides = Union[Mapping[str, Any], Iterable[Override], None]
 
 _SEGMENT = re.compile(r"^([A-Za-z0-9_-]+)((?:\[\d+\])*)$")
 _INDEX = re.compile(r"\[(\d+)\]")
@@ -74,6 +80,32 @@ def parse_assignment(text: str) -> Override:
     key = key.strip()
     parse_key(key)
     return key, parse_value(key, value)
+
+
+def as_overrides(overrides: Overrides, what: str = "overrides") -> List[Override]:
+    """`overrides` as (key, value) pairs in their order: from a mapping, from pairs, or none for None.
+
+    `what` names the argument in the TypeError of anything else (a string, a pair of three), so
+    that a call with the wrong shape says what was expected rather than failing to unpack later.
+    """
+    if overrides is None:
+        return []
+    if isinstance(overrides, Mapping):
+        pairs = list(overrides.items())
+    elif isinstance(overrides, (str, bytes)):
+        raise TypeError(f"{what}: got the string {overrides!r}, expected a mapping of dotted keys to values "
+                        "(e.g. {'task.desired_force': 2.5}) or (key, value) pairs")
+    else:
+        try:
+            pairs = [(p,) if isinstance(p, (str, bytes)) else tuple(p) for p in overrides]
+        except TypeError:
+            raise TypeError(f"{what}: got {type(overrides).__name__}, expected a mapping of dotted keys to "
+                            "values or (key, value) pairs") from None
+    for pair in pairs:
+        if len(pair) != 2 or not isinstance(pair[0], str):
+            raise TypeError(f"{what}: got the item {pair!r}, expected a (dotted key, value) pair such as "
+                            "('task.desired_force', 2.5)")
+    return [(k, v) for k, v in pairs]
 
 
 def _field(path: Sequence[Any]) -> str:
