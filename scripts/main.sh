@@ -6,5 +6,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-system-deps.sh
 bash scripts/setup-python.sh
-MPLBACKEND=Agg .venv/bin/surfctl run paper --out results/paper
+MPLBACKEND=Agg .venv/bin/surfctl run paper --out results/paper --force  # --force: a re-run replaces the results
 echo "figures, summary.json and log.npz are in $PWD/results/paper/"

@@ -17,7 +17,7 @@ earlier modules and from lower floors (tests/python/test_package_layers.py check
 5. ``report/``: ``plots`` -> ``robustness`` (the fault cases)
 6. ``replay/``: ``scene`` -> ``page`` (the 3-D replay page)
 7. ``sweeps/``: ``variants`` -> ``run_variant`` -> ``engines``, ``results``, ``plot`` -> ``run_sweep`` (``surfctl.sweep``)
-8. ``cli/``: ``sweep_command`` -> ``main`` (the ``surfctl`` command)
+8. ``cli/``: ``arguments`` (the checks before any work, the exit codes) -> ``sweep_command`` -> ``main`` (the ``surfctl`` command)
 9. the package itself (``__init__``) and ``__main__``
 """
 from ._core import (

@@ -23,7 +23,7 @@ FLOORS: List[Tuple[str, List[List[str]]]] = [
     ("report", [["plots"], ["robustness"]]),    # figures; the fault cases
     ("replay", [["scene"], ["page"]]),          # the scene's description; the 3-D replay page
     ("sweeps", [["variants"], ["run_variant"], ["engines", "results", "plot"], ["run_sweep"]]),
-    ("cli", [["sweep_command"], ["main"]]),     # surfctl sweep; the surfctl command
+    ("cli", [["arguments"], ["sweep_command"], ["main"]]),  # argument checks, exit codes; surfctl sweep; the command
     ("top", [["__init__", "__main__"]]),        # the package's names; python -m surfctl
 ]
 #: The modules of the package root that belong on the top floor.

@@ -1,4 +1,4 @@
-"""Sweeps (docs/sweeps.md), the issue's acceptance: a 2 x 2 x 2 grid with one refused value gives
+"""Sweeps (docs/sweeps.md): a 2 x 2 x 2 grid with one value the set-up refuses gives
 the same rows on the local engine and on a 2-worker Dask LocalCluster; a second run into the
 same directory resumes; a row equals `surfctl run ... --set ...` of its variant bit for bit;
 a worker killed mid-run becomes a crashed row and the sweep finishes.
@@ -22,7 +22,11 @@ from surfctl.sweeps.results import WALL_CLOCK_COLUMNS, read_csv  # noqa: E402
 from surfctl.sweeps.variants import make_variants  # noqa: E402
 
 SHORT = {"simulation.max_duration": 7.0}
-GRID = {"task.desired_force": [2, 3], "surface.stiffness": [100.0, 150.0], "controller.k1": [20, 0]}  # k1 = 0: refused
+# A stiffness scale of 1e6 reads (a number > 0) but the set-up refuses it: the ODE sub-step cannot resolve
+# that contact. (A value the reader refuses, such as controller.k1 = 0, refuses the whole sweep up front.)
+SCALE = "faults.plant.stiffness_scale"
+GRID = {"task.desired_force": [2, 3], "surface.stiffness": [100.0, 150.0], SCALE: [1.0, 1e6]}
+REFUSED = "omega*h"
 WALL_SUMMARY_KEYS = ("wall_time", "realtime_factor", "controller_step_us_median")
 
 
@@ -50,11 +54,12 @@ def dask_sweep(tmp_path_factory):
 
 def test_the_grid_has_a_row_per_variant_with_the_refusals_named(local_sweep):
     out, df = local_sweep
-    assert len(df) == 8 and list(df.columns[:4]) == ["id", "task.desired_force", "surface.stiffness", "controller.k1"]
-    refused = df[df["controller.k1"] == 0]
+    assert len(df) == 8 and list(df.columns[:4]) == ["id", "task.desired_force", "surface.stiffness", SCALE]
+    refused = df[df[SCALE] == 1e6]
     assert (refused["status"] == "refused").all() and len(refused) == 4
-    assert refused["error"].str.contains("controller.k1: got 0, expected a number > 0").all()
-    ran = df[df["controller.k1"] == 20]
+    assert refused["error"].str.contains("surface.stiffness: got", regex=False).all()
+    assert refused["error"].str.contains(REFUSED, regex=False).all()
+    ran = df[df[SCALE] == 1.0]
     assert (ran["status"] == "ran").all() and ran["error"].isna().all()
     # 7 s: contact and the stabilization at each variant's F_d; the path is not reached (its claims fail)
     assert (ran["claim.contact_step"] == "pass").all() and (ran["claim.stabilize_force_mean"] == "pass").all()
@@ -91,7 +96,7 @@ def test_both_engines_give_identical_rows(local_sweep, dask_sweep):
 def test_a_row_equals_a_single_run_of_its_variant(local_sweep, tmp_path):
     out, df = local_sweep
     variant = next(v for v in make_variants(fixed=list(SHORT.items()), vary=list(GRID.items()))
-                   if dict(v.varied) == {"task.desired_force": 3, "surface.stiffness": 150.0, "controller.k1": 20})
+                   if dict(v.varied) == {"task.desired_force": 3, "surface.stiffness": 150.0, SCALE: 1.0})
     env = dict(os.environ, PYTHONPATH=str(Path(surfctl.__file__).resolve().parents[1]))
     r = subprocess.run([sys.executable, "-m", "surfctl", "run", "paper", *variant.set_arguments(), "--out",
                         str(tmp_path / "single"), "--no-plots", "--no-progress", "--no-fail"],
@@ -147,7 +152,7 @@ def test_another_scenario_in_the_same_directory_is_refused(local_sweep, tmp_path
 
 @pytest.mark.parametrize("engine", ["local", "dask"])
 def test_a_worker_killed_mid_run_is_a_crashed_row_and_the_sweep_finishes(tmp_path, engine, local_sweep):
-    vary = {"controller.k1": [20, 0]}
+    vary = {SCALE: [1.0, 1e6]}
     victim = make_variants(fixed=list(SHORT.items()), vary=list(vary.items()))[0]
     df = surfctl.sweep("paper", vary=vary, overrides=SHORT, workers=2, engine=engine, out=tmp_path / "k",
                        progress=False, report=False, plot=False, _kill=(victim.id, 200))
@@ -166,17 +171,20 @@ def test_a_worker_killed_mid_run_is_a_crashed_row_and_the_sweep_finishes(tmp_pat
 def test_the_cli_sweep_writes_the_table_and_the_report(tmp_path, capsys):
     from surfctl.cli.main import main
 
-    code = main(["sweep", "paper", "--vary", "controller.k1=20,0", "--set", "simulation.max_duration=7",
+    code = main(["sweep", "paper", "--vary", f"{SCALE}=1.0,1e6", "--set", "simulation.max_duration=7",
                  "--workers", "2", "--out", str(tmp_path / "cli"), "--no-plots", "--keep-logs"])
     captured = capsys.readouterr()
-    assert code == 0, captured.err
+    assert code == 1, captured.err  # a variant failed its claims, another was refused
+    assert "2 of 2 variant(s) did not run and pass" in captured.err
     table = read_csv(tmp_path / "cli" / "results.csv")
     ran_id = table[table.status == "ran"]["id"].iloc[0]
     log = surfctl.Log.from_npz(tmp_path / "cli" / "runs" / ran_id / "log.npz")
     assert len(log) == 2800 and log.meta["scenario"] == "paper"
     assert "2 variants: 1 ran, 1 refused, 0 crashed; 0/1 runs passed" in captured.out
-    assert "stabilize_force_mean" in captured.out and "controller.k1: got 0" in captured.out
+    assert "stabilize_force_mean" in captured.out and REFUSED in captured.out
+    assert captured.out.rstrip().splitlines()[-1] == (
+        f"wrote {tmp_path / 'cli' / 'results.csv'}, runs/<id>/summary.json (1 of 2 variants), runs/<id>/log.npz (1)")
     assert "\r" not in captured.err and "run 1/2" in captured.err  # not a terminal: plain lines
-    assert main(["sweep", "paper", "--vary", "controller.k1=20,0", "--set", "simulation.max_duration=7",
-                 "--out", str(tmp_path / "cli"), "--no-plots", "--strict"]) == 1  # resumed: nothing ran
+    assert main(["sweep", "paper", "--vary", f"{SCALE}=1.0,1e6", "--set", "simulation.max_duration=7",
+                 "--out", str(tmp_path / "cli"), "--no-plots", "--no-fail"]) == 0  # resumed: nothing ran
     assert "0 to run" in capsys.readouterr().err

@@ -66,3 +66,14 @@ def test_vary_and_sample_arguments():
     for bad in ("controller.k1=10", "controller.k1=30:10", "controller.k1=a:b", "task.desired_force"):
         with pytest.raises(ValueError):
             parse_sample(bad) if "=" in bad and "force" not in bad else parse_vary(bad)
+
+
+def test_integer_draws_are_distinct_so_no_variant_is_lost():
+    kw = dict(vary=[("task.desired_force", [2, 3])], sample=[("plant.substeps", 1, 8)], samples=8, seed=0)
+    variants = make_variants(**kw)
+    assert len(variants) == 16  # 8 draws x 2 grid points: a repeated draw is drawn again, not dropped
+    assert sorted(dict(v.varied)["plant.substeps"] for v in variants[:8]) == list(range(1, 9))
+    assert [v.id for v in make_variants(**kw)] == [v.id for v in variants]
+    with pytest.raises(ValueError, match=r"--samples 9: .* hold only 8 distinct draw"):
+        make_variants(**dict(kw, samples=9))
+    assert len(make_variants(sample=[("plant.substeps", 1, 2), ("controller.k1", 5.0, 5.0)], samples=2)) == 2

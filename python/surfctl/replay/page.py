@@ -22,7 +22,7 @@ from .. import _core
 from ..scenario.build import build_belt, build_body_model, build_model, build_scene, build_surface, urdf_file
 from ..native.enums import TaskPhase, phase_name
 from ..errors import ScenarioError
-from ..run.log import Log
+from ..run.log import Log, log_file
 from ..native.models import data_path
 from .scene import scene_description
 from ..scenario.spec import Scenario
@@ -167,9 +167,7 @@ def scenario_of_log(log: Log, log_path: Optional[Path] = None) -> Scenario:
 def write_replay_from_log(log_path: Union[str, Path], out: Union[str, Path],
                           rate_hz: float = DEFAULT_RATE_HZ) -> Path:
     """The replay of a saved log (log.npz), its scene rebuilt from the scenario it carries."""
-    log_path = Path(log_path)
-    if not log_path.exists():
-        raise FileNotFoundError(f"log file {str(log_path)!r} does not exist")
+    log_path = log_file(log_path)
     log = Log.from_npz(log_path)
     s = scenario_of_log(log, log_path)
     model = build_model(s)

@@ -22,7 +22,8 @@ import numpy as np
 from .. import _core
 from ..native.enums import TaskPhase, phase_name
 
-__all__ = ["Log", "LogField", "LOG_FIELDS", "CORE_FIELDS", "WALL_CLOCK_FIELDS", "log_arrays", "to_jsonable"]
+__all__ = ["Log", "LogField", "LOG_FIELDS", "CORE_FIELDS", "WALL_CLOCK_FIELDS", "log_arrays", "to_jsonable",
+           "log_file"]
 
 
 @dataclass(frozen=True)
@@ -196,3 +197,45 @@ def to_jsonable(obj: Any) -> Any:
         v = float(obj)
         return v if math.isfinite(v) else None
     return obj
+
+
+#: What a file that is not a log.npz is, by its suffix, and what to give instead.
+_NOT_A_LOG = {
+    ".csv": "a CSV table (log.csv holds the numbers but not the scenario)",
+    ".toml": "a scenario file (run it first: surfctl run SCENARIO --out DIR, then replay DIR)",
+    ".json": "a JSON file (summary.json and scenario.json hold no log)",
+    ".html": "an HTML page (a replay already)",
+}
+
+
+def log_file(path: Union[str, Path]) -> Path:
+    """The log.npz that `path` names: the file itself, or a run's folder that holds one.
+
+    A log.npz is recognized by its content (a zip of arrays with the ``meta_json`` entry that
+    :meth:`Log.to_npz` writes), so that a CSV, a scenario or another ``.npz`` is refused by a
+    ValueError naming the path and what it is, before numpy is asked to read it.
+    """
+    p = Path(path)
+    if p.is_dir():
+        if not (p / "log.npz").is_file():
+            raise ValueError(f"{str(p)!r}: a directory without a log.npz; expected a run's output directory "
+                             "(surfctl run --out DIR) or a log.npz file")
+        p = p / "log.npz"
+    elif not p.exists():
+        raise FileNotFoundError(f"{str(p)!r}: no such file or directory; expected a log.npz or a run's directory")
+    what = _NOT_A_LOG.get(p.suffix.lower())
+    if what:
+        raise ValueError(f"{str(p)!r}: {what}, not a log.npz; expected a log.npz or a run's directory")
+    try:
+        with zipfile.ZipFile(str(p)) as zf:
+            names = set(zf.namelist())
+    except zipfile.BadZipFile:
+        raise ValueError(f"{str(p)!r}: not a log.npz (not an .npz archive); expected a log.npz written by surfctl "
+                         "run, or a run's directory") from None
+    except OSError as exc:
+        raise ValueError(f"{str(p)!r}: cannot be read ({exc.strerror or exc})") from None
+    if "meta_json.npy" not in names:
+        raise ValueError(f"{str(p)!r}: an .npz archive but not a surfctl log (it has no meta_json); expected a "
+                         "log.npz written by surfctl run, or a run's directory")
+    return p
+

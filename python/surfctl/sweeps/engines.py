@@ -1,7 +1,9 @@
 """Where a sweep's variants run: local worker processes, or a Dask cluster (docs/sweeps.md).
 
 Both engines take tasks ``(variant, kwargs of run_variant)`` and call ``on_result(variant,
-result)`` in the caller's thread as each finishes, in completion order. Neither stops for a
+result)`` in the caller's thread as each finishes, in completion order, and ``on_ready(workers)``
+once before the first task with the number of workers that will run them (on a running Dask
+cluster, the workers registered with its scheduler, not the ``workers`` asked for). Neither stops for a
 variant: a worker process that dies mid-run gives that variant a "crashed" result naming how
 it died, and the sweep goes on.
 
@@ -31,6 +33,7 @@ __all__ = ["ENGINES", "Task", "run_local", "run_dask", "dask_config", "died_mess
 ENGINES = ("local", "dask")
 Task = Tuple[Variant, Dict[str, Any]]
 OnResult = Callable[[Variant, Dict[str, Any]], None]
+OnReady = Optional[Callable[[int], None]]
 
 
 def died_message(exitcode: Optional[int]) -> str:
@@ -57,8 +60,10 @@ def _context():
     return mp.get_context("spawn")
 
 
-def run_local(tasks: Iterable[Task], workers: int, on_result: OnResult) -> None:
+def run_local(tasks: Iterable[Task], workers: int, on_result: OnResult, on_ready: OnReady = None) -> None:
     """Run every task in at most `workers` processes at once, one process per task."""
+    if on_ready is not None:
+        on_ready(workers)
     ctx = _context()
     pending: List[Task] = list(tasks)
     pending.reverse()  # pop() from the end takes them in order
@@ -98,7 +103,8 @@ def dask_config() -> Dict[str, Any]:
     return {"distributed.scheduler.allowed-failures": 0, "distributed.scheduler.worker-saturation": 1.0}
 
 
-def run_dask(tasks: Iterable[Task], workers: int, on_result: OnResult, scheduler: Optional[str] = None) -> None:
+def run_dask(tasks: Iterable[Task], workers: int, on_result: OnResult, scheduler: Optional[str] = None,
+             on_ready: OnReady = None) -> None:
     """Run every task on a Dask cluster: the one at `scheduler`, or a new LocalCluster of `workers` processes."""
     import logging
 
@@ -116,6 +122,10 @@ def run_dask(tasks: Iterable[Task], workers: int, on_result: OnResult, scheduler
                                    dashboard_address=None, silence_logs=logging.ERROR)
             client = Client(cluster)
         try:
+            if on_ready is not None:
+                # nthreads() lists every registered worker; scheduler_info() lists only the first few
+                # unless told otherwise (in distributed releases that cap it), so it would undercount.
+                on_ready(len(client.nthreads()))
             futures = {}
             for variant, kwargs in tasks:
                 fut = client.submit(run_variant, kwargs["scenario"], kwargs["overrides"], kwargs["keep_log"],

@@ -27,7 +27,8 @@ from ..run.summary import SUMMARY_KEYS
 from .variants import Variant
 
 __all__ = ["STATUSES", "SUMMARY_COLUMNS", "WALL_CLOCK_COLUMNS", "columns", "make_row", "write_run_files",
-           "done_rows", "write_csv", "read_csv", "format_report", "check_sweep_directory"]
+           "done_rows", "write_csv", "read_csv", "format_report", "check_sweep_directory",
+           "write_sweep_description"]
 
 STATUSES = ("ran", "refused", "crashed")
 #: The summary's keys that are one value each (claims and the per-link body model stay in summary.json).
@@ -89,15 +90,23 @@ def done_rows(out: Path) -> Dict[str, Dict[str, Any]]:
 
 
 def check_sweep_directory(out: Path, description: Dict[str, Any]) -> None:
-    """Write DIR/sweep.json, or check that the sweep already in DIR is of the same scenario text."""
+    """A ValueError when DIR/sweep.json is of a sweep of another scenario text (reads only: nothing is written)."""
     path = out / "sweep.json"
-    if path.exists():
-        old = json.loads(path.read_text(encoding="utf-8"))
+    if path.is_file():
+        try:
+            old = json.loads(path.read_text(encoding="utf-8"))
+        except ValueError:
+            raise ValueError(f"{out}/sweep.json is not a sweep's description (not JSON): give a new --out, or "
+                             "remove it") from None
         if old.get("scenario_sha256") != description["scenario_sha256"]:
             raise ValueError(f"{out} holds a sweep of another scenario ({old.get('scenario')!r}, text "
                              f"sha256 {str(old.get('scenario_sha256'))[:12]}...): give a new --out, or remove it")
+
+
+def write_sweep_description(out: Path, description: Dict[str, Any]) -> None:
+    """DIR/sweep.json: what the sweep is of, which a resume checks (:func:`check_sweep_directory`)."""
     out.mkdir(parents=True, exist_ok=True)
-    _atomic_write(path, json.dumps(description, indent=2) + "\n")
+    _atomic_write(out / "sweep.json", json.dumps(description, indent=2) + "\n")
 
 
 def _cell(value: Any) -> str:

@@ -9,7 +9,10 @@ the `samples` random draws (the same draws for every grid point, so grid points 
 on equal terms); without `sample` the variants are the grid, without `vary` the draws.
 A draw is uniform in [LO, HI]: a float, or an integer when both bounds are integers. The
 draws come from Python's ``random.Random(seed)``, whose ``random()`` sequence Python keeps the
-same across versions, so a seed names the same variants on every machine.
+same across versions, so a seed names the same variants on every machine. The `samples` draws
+are distinct: a draw equal to an earlier one is drawn again (with integer keys repeats are
+common: 8 draws of an integer in [1, 8] repeat some), so `samples` draws are `samples`
+variants; more draws than the ranges hold distinct points are refused.
 
 A variant's id is a hash of its overrides (keys and values), not its position: growing a grid
 keeps the ids of the variants it had, which is what lets a sweep resume into the same
@@ -20,13 +23,14 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 import random
 from dataclasses import dataclass
 from typing import Any, List, Sequence, Tuple
 
 from ..scenario.overrides import Override, override_text, parse_key, parse_value
 
-__all__ = ["Variant", "make_variants", "parse_vary", "parse_sample", "split_values", "variant_id"]
+__all__ = ["Variant", "make_variants", "parse_vary", "parse_sample", "split_values", "variant_id", "distinct_points"]
 
 
 @dataclass(frozen=True)
@@ -110,6 +114,35 @@ def _draw(rng: random.Random, lo: Any, hi: Any) -> Any:
     return float(lo) + (float(hi) - float(lo)) * r
 
 
+def distinct_points(sample: Sequence[Tuple[str, Any, Any]]) -> float:
+    """How many different draws the sample ranges hold: HI - LO + 1 per integer key, one for a float
+    range of zero width, infinitely many otherwise; the product over the keys."""
+    total = 1.0
+    for _key, lo, hi in sample:
+        if isinstance(lo, int) and isinstance(hi, int):
+            total *= hi - lo + 1
+        elif lo != hi:
+            return math.inf
+    return total
+
+
+def _distinct_draws(sample: Sequence[Tuple[str, Any, Any]], samples: int, seed: int) -> List[Tuple[Override, ...]]:
+    available = distinct_points(sample)
+    if samples > available:
+        ranges = ", ".join(f"{k}={lo}:{hi}" for k, lo, hi in sample)
+        raise ValueError(f"--samples {samples}: the --sample ranges ({ranges}) hold only {int(available)} distinct "
+                         f"draw(s); expected --samples <= {int(available)} (or a --vary grid of every value)")
+    rng = random.Random(seed)
+    draws: List[Tuple[Override, ...]] = []
+    seen = set()
+    while len(draws) < samples:
+        draw = tuple((k, _draw(rng, lo, hi)) for k, lo, hi in sample)
+        if draw not in seen:  # drawn again rather than run twice or lost
+            seen.add(draw)
+            draws.append(draw)
+    return draws
+
+
 def make_variants(fixed: Sequence[Override] = (), vary: Sequence[Tuple[str, Sequence[Any]]] = (),
                   sample: Sequence[Tuple[str, Any, Any]] = (), samples: int = 0, seed: int = 0) -> List[Variant]:
     """The sweep's variants in order (see the module's docstring); a ValueError for a key given twice."""
@@ -124,8 +157,7 @@ def make_variants(fixed: Sequence[Override] = (), vary: Sequence[Tuple[str, Sequ
         raise ValueError("--sample needs --samples N with N >= 1")
     if samples and not sample:
         raise ValueError("--samples needs at least one --sample KEY=LO:HI")
-    rng = random.Random(seed)
-    draws = [tuple((k, _draw(rng, lo, hi)) for k, lo, hi in sample) for _ in range(samples)] or [()]
+    draws = _distinct_draws(sample, samples, seed) if sample else [()]
     grid = list(itertools.product(*[[(k, v) for v in values] for k, values in vary])) or [()]
     variants: List[Variant] = []
     seen = set()
@@ -134,7 +166,7 @@ def make_variants(fixed: Sequence[Override] = (), vary: Sequence[Tuple[str, Sequ
             varied = tuple(point) + tuple(draw)
             overrides = tuple(fixed) + varied
             vid = variant_id(overrides)
-            if vid in seen:  # a value listed twice in --vary (or the same draw twice): one run is enough
+            if vid in seen:  # a value listed twice in --vary: one run is enough (the sweep says so)
                 continue
             seen.add(vid)
             variants.append(Variant(id=vid, index=len(variants), varied=varied, overrides=overrides))
