@@ -188,3 +188,17 @@ def test_the_cli_sweep_writes_the_table_and_the_report(tmp_path, capsys):
     assert main(["sweep", "paper", "--vary", f"{SCALE}=1.0,1e6", "--set", "simulation.max_duration=7",
                  "--out", str(tmp_path / "cli"), "--no-plots", "--no-fail"]) == 0  # resumed: nothing ran
     assert "0 to run" in capsys.readouterr().err
+
+
+def test_the_header_counts_the_workers_of_a_running_cluster(tmp_path, capsys):
+    import logging
+
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster:
+        df = surfctl.sweep("paper", vary={"task.desired_force": [2]}, overrides={"simulation.max_duration": 0.1},
+                           scheduler=cluster.scheduler_address, engine="dask", out=tmp_path / "d", plot=False,
+                           report=False)
+    assert df["status"].tolist() == ["ran"]
+    assert f"on dask with 2 worker(s) at {cluster.scheduler_address}" in capsys.readouterr().err  # not --workers' 1
