@@ -199,7 +199,8 @@ def test_an_internal_error_exits_3_with_the_traceback_in_a_file(tmp_path, monkey
     err = capsys.readouterr().err
     assert "Traceback" not in err and "internal error: RuntimeError: a bug for the test" in err
     path = Path(err.split("the traceback is in ")[1].split(" (exit 3)")[0])
-    assert "Traceback" in path.read_text() and "a bug for the test" in path.read_text()
+    assert path.read_text().startswith("surfctl model\n") and "Traceback" in path.read_text()
+    assert "a bug for the test" in path.read_text()
     path.unlink()
 
 

@@ -23,7 +23,7 @@ import tempfile
 import traceback
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator, Optional
+from typing import Iterator, Optional, Sequence
 
 from ..errors import ScenarioError
 
@@ -140,14 +140,15 @@ def check_replay_out(out: Path) -> None:
         _check_creatable(out, "--out")
 
 
-def report_internal_error(exc: BaseException, out_dir: Optional[Path] = None) -> Path:
+def report_internal_error(exc: BaseException, out_dir: Optional[Path] = None,
+                          argv: Optional[Sequence[str]] = None) -> Path:
     """Write the traceback of an unexpected exception to a file and say where, in two lines on stderr.
 
     The file is ``surfctl-error.txt`` in the command's output directory when that exists (it sits
     beside what the command wrote), else a new file in the system's temporary directory.
     """
     text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
-    text = f"surfctl {' '.join(sys.argv[1:])}\n\n{text}"
+    text = f"surfctl {' '.join(sys.argv[1:] if argv is None else argv)}\n\n{text}"
     path: Optional[Path] = None
     if out_dir is not None and out_dir.is_dir():
         try:

@@ -256,7 +256,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"surfctl: {args.command} interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except Exception as exc:  # noqa: BLE001 - the contract: no traceback on the terminal, exit 3
-        report_internal_error(exc, getattr(args, "out_dir", None))
+        report_internal_error(exc, getattr(args, "out_dir", None), argv)
         return EXIT_INTERNAL
 
 
