@@ -164,6 +164,8 @@ def test_replay_takes_a_runs_folder(run_dir):
     r = _surfctl("replay", str(run_dir), "--rate", "10", cwd=run_dir.parent)
     assert r.returncode == 0, r.stdout + r.stderr
     assert (run_dir / "replay.html").stat().st_size > 1000 and "replay: " in r.stdout
+    r = _surfctl("replay", str(run_dir / "log.npz"), "--rate", "10", "--out", "pages/new/paper.html", cwd=run_dir.parent)
+    assert r.returncode == 0 and (run_dir.parent / "pages" / "new" / "paper.html").is_file(), r.stdout + r.stderr
 
 
 def test_a_second_run_into_the_same_out_is_refused_unless_forced(run_dir):

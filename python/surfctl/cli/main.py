@@ -187,6 +187,7 @@ def _replay(args) -> int:
         log = log_file(args.log)
         out = Path(args.out) if args.out else log.parent / "replay.html"
         check_replay_out(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
     path = write_replay_from_log(log, out, rate_hz=args.rate)
     print(f"replay: {path} ({path.stat().st_size / 1e6:.1f} MB)")
     return EXIT_OK
