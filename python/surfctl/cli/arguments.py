@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import socket
 import sys
 import tempfile
 import traceback
@@ -29,7 +30,7 @@ from ..errors import ScenarioError
 
 __all__ = ["EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERNAL", "EXIT_INTERRUPTED", "RUN_RESULTS",
            "InputError", "positive_int", "positive_float", "nonnegative_int", "check_run_out", "check_sweep_out",
-           "check_replay_out", "reading_input", "report_internal_error"]
+           "check_replay_out", "check_scheduler", "reading_input", "report_internal_error"]
 
 #: Ran, and every claim passed (for a sweep: every variant ran and passed).
 EXIT_OK = 0
@@ -138,6 +139,22 @@ def check_replay_out(out: Path) -> None:
             raise InputError(f"--out {str(out)!r}: the file is not writable")
     else:
         _check_creatable(out, "--out")
+
+
+def check_scheduler(address: str, timeout: float = 5.0) -> None:
+    """``sweep --scheduler``: a TCP address that accepts a connection now, so that a typo or a stopped
+    scheduler is exit 2 before the sweep writes its directory, not a Dask timeout once it runs."""
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    host, colon, port = rest.rstrip("/").rpartition(":")
+    if scheme not in ("tcp", "tls") or not colon or not host or not port.isdigit():
+        raise InputError(f"--scheduler {address!r}: expected tcp://HOST:PORT (e.g. tcp://10.0.0.5:8786)")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
+    except OSError as exc:
+        raise InputError(f"--scheduler {address!r}: cannot connect ({exc.strerror or exc}); is the Dask "
+                         "scheduler running there?") from None
 
 
 def report_internal_error(exc: BaseException, out_dir: Optional[Path] = None,

@@ -19,7 +19,8 @@ from ..sweeps.engines import ENGINES
 from ..sweeps.run_sweep import plan_sweep, run_plan
 from ..sweeps.variants import parse_sample, parse_vary
 from .arguments import (
-    EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, check_sweep_out, nonnegative_int, positive_int, reading_input,
+    EXIT_FAILED, EXIT_INTERRUPTED, EXIT_OK, check_scheduler, check_sweep_out, nonnegative_int, positive_int,
+    reading_input,
 )
 
 __all__ = ["add_sweep_arguments", "sweep_command"]
@@ -70,6 +71,8 @@ def sweep_command(args: argparse.Namespace) -> int:
                           samples=args.samples, seed=args.seed, overrides=args.overrides, workers=args.workers,
                           engine=args.engine, scheduler=args.scheduler, out=args.out)
         check_sweep_out(plan.out_dir)
+        if args.scheduler:
+            check_scheduler(args.scheduler)
     args.out_dir = Path(plan.out_dir)  # where an internal error's traceback goes, once the sweep made it
     try:
         table = run_plan(plan, workers=args.workers, engine=args.engine, scheduler=args.scheduler,
