@@ -19,6 +19,7 @@
 #include "surfctl/reference/contact_move.hpp"
 #include "surfctl/reference/joint_trajectory.hpp"
 #include "surfctl/reference/lead_in_path.hpp"
+#include "surfctl/reference/lift_start.hpp"
 #include "surfctl/reference/spline_path.hpp"
 #include "surfctl/reference/surface_route.hpp"
 #include "surfctl/reference/path_border.hpp"
@@ -354,6 +355,9 @@ void bind_reference(py::module_& m) {
       .def_readwrite("axis_tolerance", &PathLiftingOptions::axis_tolerance, "rad")
       .def_readwrite("max_corrections", &PathLiftingOptions::max_corrections)
       .def_readwrite("start_tolerance", &PathLiftingOptions::start_tolerance)
+      .def_readwrite("limit_guard", &PathLiftingOptions::limit_guard,
+                     "spend the null space on the joint limits first (docs/reference.md)")
+      .def_readwrite("limit_guard_floor", &PathLiftingOptions::limit_guard_floor)
       .def_readwrite("cost", &PathLiftingOptions::cost)
       .def("__repr__", [](const py::object& self) {
         return fieldRepr(self, "PathLiftingOptions",
@@ -407,6 +411,42 @@ void bind_reference(py::module_& m) {
       "the condition when the path is refused.");
   m.def("lift_path_detailed", lift, py::arg("model"), py::arg("scene"), py::arg("belt"), py::arg("path"),
         py::arg("q0"), py::arg("options") = py::none(), "lift_path, returning a LiftedPath with the measured margins");
+
+  // The start of the lifted reference (lift_start.hpp): the IK's choice, else the best of its
+  // candidates and their 2π-equivalents.
+  py::class_<LiftStartOptions> start_opts(m, "LiftStartOptions", "Options of choose_lift_start. Keyword-constructible.");
+  start_opts.def(py::init([](const py::kwargs& kw) { return kwConstruct<LiftStartOptions>(kw); }))
+      .def_readwrite("windings", &LiftStartOptions::windings, "try the 2pi-equivalents of the starts")
+      .def_readwrite("max_windings", &LiftStartOptions::max_windings)
+      .def_readwrite("probe_steps", &LiftStartOptions::probe_steps)
+      .def_readwrite("max_full_lifts", &LiftStartOptions::max_full_lifts)
+      .def_readwrite("tie", &LiftStartOptions::tie)
+      .def_readwrite("duplicate", &LiftStartOptions::duplicate, "rad");
+  py::class_<LiftStart>(m, "LiftStart", "The start a path was lifted from, and the lifted path.")
+      .def_readonly("q0", &LiftStart::q0)
+      .def_readonly("lifted", &LiftStart::lifted)
+      .def_readonly("start", &LiftStart::start, "index into the given starts")
+      .def_readonly("windings", &LiftStart::windings, "q0 = starts[start] + 2pi windings")
+      .def_readonly("first_choice", &LiftStart::first_choice)
+      .def_readonly("limit_guard", &LiftStart::limit_guard)
+      .def_readonly("starts_tried", &LiftStart::starts_tried)
+      .def_readonly("path_margin", &LiftStart::path_margin);
+  m.def("lift_start_candidates", &liftStartCandidates, py::arg("target"),
+        "target.q, then the IK's other feasible candidates (duplicates dropped)");
+  m.def(
+      "choose_lift_start",
+      [](const RobotModel& model, const Scene& scene, const BeltZone& belt, const SurfacePath& path,
+         const std::vector<Eigen::VectorXd>& starts, const py::object& seed, const py::object& options,
+         const py::object& start_options) {
+        const PathLiftingOptions o = options.is_none() ? PathLiftingOptions() : options.cast<PathLiftingOptions>();
+        const LiftStartOptions so = start_options.is_none() ? LiftStartOptions() : start_options.cast<LiftStartOptions>();
+        const Eigen::VectorXd q_seed = seed.is_none() ? Eigen::VectorXd() : vectorArg(seed, model.dof(), "seed");
+        return chooseLiftStart(model, scene, belt, path, starts, q_seed, o, so);
+      },
+      py::arg("model"), py::arg("scene"), py::arg("belt"), py::arg("path"), py::arg("starts"),
+      py::arg("seed") = py::none(), py::arg("options") = py::none(), py::arg("start_options") = py::none(),
+      "Lift `path` from starts[0] when it lifts, else from the best of the starts and their 2pi-equivalents "
+      "(docs/reference.md). RuntimeError names the starts tried and the furthest one's refusal.");
 
   // A move planned for the whole arm: re-planned around where the body came too close (contact_move.hpp).
   py::class_<RouteKeepOut>(m, "RouteKeepOut", "A ball the route's tip keeps clear of, like a region")

@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include "surfctl/geometry/clearance_query.hpp"
 #include "surfctl/reference/rate_aware_scaling.hpp"
@@ -96,6 +97,40 @@ bool correct(const RobotModel& model, RobotData& data, SurfaceTask& task, const 
   return false;
 }
 
+/// The joint weights of the limit guard (PathLiftingOptions::limit_guard): the base weight
+/// times 1 − (1 − floor)·h(s), h the quintic smoothstep of s = (d − m)/(d − margin) on [0, 1],
+/// m the joint's distance to its nearer limit, d the barrier's influence distance. Joints
+/// without limits, or a zone that is empty (d ≤ margin), keep their base weight.
+class LimitGuard {
+ public:
+  LimitGuard(const RobotModel& model, const PathLiftingOptions& o, Eigen::VectorXd base)
+      : lower_(model.positionLower()),
+        upper_(model.positionUpper()),
+        base_(std::move(base)),
+        weights_(base_),
+        influence_(o.cost.joint_influence),
+        margin_(o.joint_margin),
+        floor_(o.limit_guard_floor) {}
+
+  const Eigen::VectorXd& weights(const Eigen::VectorXd& q) {
+    weights_ = base_;
+    const double width = influence_ - margin_;
+    if (!(width > 0.0)) return weights_;
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      const double m = std::min(upper_[i] - q[i], q[i] - lower_[i]);
+      if (!std::isfinite(m)) continue;
+      const double s = std::min(std::max((influence_ - m) / width, 0.0), 1.0);
+      const double h = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+      weights_[i] = base_[i] * (1.0 - (1.0 - floor_) * h);
+    }
+    return weights_;
+  }
+
+ private:
+  Eigen::VectorXd lower_, upper_, base_, weights_;
+  double influence_, margin_, floor_;
+};
+
 }  // namespace
 
 PathClearance pathTipClearance(const Scene& scene, const BeltZone& belt, const SurfacePath& path, int samples) {
@@ -180,6 +215,8 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
   requireOption("axis_tolerance", o.axis_tolerance, o.axis_tolerance > 0.0, "> 0");
   requireOption("max_corrections", o.max_corrections, o.max_corrections >= 1, ">= 1");
   requireOption("start_tolerance", o.start_tolerance, o.start_tolerance > 0.0, "> 0");
+  requireOption("limit_guard_floor", o.limit_guard_floor, o.limit_guard_floor > 0.0 && o.limit_guard_floor <= 1.0,
+                "a value in (0, 1]");
   const int n = model.dof();
   if (q0.size() != n) {
     throw std::invalid_argument("liftPath: q0 has size " + std::to_string(q0.size()) + ", expected " +
@@ -215,7 +252,10 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
   const MarginCost cost(model, o.cost);
   SurfaceTask task(n);
   const Eigen::VectorXd& u_max = model.velocityLimit();
-  if (o.rate_weighted) task.setJointWeights(u_max.cwiseProduct(u_max));
+  const Eigen::VectorXd base_weights =
+      o.rate_weighted ? Eigen::VectorXd(u_max.cwiseProduct(u_max)) : Eigen::VectorXd::Ones(n);
+  task.setJointWeights(base_weights);
+  LimitGuard guard(model, o, base_weights);
   const double cutoff = std::max(o.cost.clearance_influence, o.clearance_margin);
 
   LiftedPath out;
@@ -249,25 +289,30 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
     if (k > 0) {
       const TaskTarget t = targetAt(belt, path, u);
       // Null-space step computed at the previous node (where clearances were evaluated).
+      // The guard's weights are set after it, for the corrections onto the next node, so the
+      // step's projection stays the one the task was evaluated with.
       task.projectOntoNullSpace(grad, 0.0, o.singular_value_threshold, null_dir);
+      if (o.limit_guard) task.setJointWeights(guard.weights(q));
       dq = (-o.null_space_gain * du) * null_dir;
       const double m = dq.cwiseAbs().maxCoeff();
       if (m > o.max_null_step) dq *= o.max_null_step / m;
       q += dq;
       if (!correct(model, data, task, t, o, q, dq)) {
-        throw std::runtime_error("liftPath: the task cannot be tracked at u = " + fmtU(u) + ": position error " +
-                                 fmt(task.positionError()) + " m, axis error " + fmt(task.axisError()) +
-                                 " rad after " + std::to_string(o.max_corrections) +
-                                 " Newton corrections (smallest singular value of the task Jacobian " +
-                                 fmt(task.smallestSingularValue()) + ")");
+        throw LiftRefusal("liftPath: the task cannot be tracked at u = " + fmtU(u) + ": position error " +
+                              fmt(task.positionError()) + " m, axis error " + fmt(task.axisError()) + " rad after " +
+                              std::to_string(o.max_corrections) +
+                              " Newton corrections (smallest singular value of the task Jacobian " +
+                              fmt(task.smallestSingularValue()) + ")",
+                          u);
       }
     }
     // The data and task are at (q, u) here.
     if (task.smallestSingularValue() < o.singular_value_threshold) {
-      throw std::runtime_error("liftPath: the task cannot be tracked at u = " + fmtU(u) +
-                               ": the task Jacobian is singular (smallest singular value " +
-                               fmt(task.smallestSingularValue()) + " < singular_value_threshold " +
-                               fmt(o.singular_value_threshold) + ")");
+      throw LiftRefusal("liftPath: the task cannot be tracked at u = " + fmtU(u) +
+                            ": the task Jacobian is singular (smallest singular value " +
+                            fmt(task.smallestSingularValue()) + " < singular_value_threshold " +
+                            fmt(o.singular_value_threshold) + ")",
+                        u);
     }
     if (task.smallestSingularValue() < out.min_singular_value) {
       out.min_singular_value = task.smallestSingularValue();
@@ -280,10 +325,11 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
       out.min_joint_margin_u = u;
     }
     if (jm.min_margin < o.joint_margin) {
-      throw std::runtime_error("liftPath: the reference cannot stay inside the joint limits at u = " + fmtU(u) +
+      throw JointMarginError("liftPath: the reference cannot stay inside the joint limits at u = " + fmtU(u) +
                                ": joint " + model.joints()[static_cast<std::size_t>(jm.joint)].name + " margin " +
                                fmt(jm.min_margin) + " rad < required " + fmt(o.joint_margin) + " rad (q = " +
-                               fmt(q[jm.joint]) + ")");
+                               fmt(q[jm.joint]) + ")",
+                             u, jm.joint, jm.min_margin);
     }
     clearances.evaluate(model, data, cutoff);
     const int worst = clearances.argmin();
@@ -305,6 +351,9 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
     out.u_nodes[k] = u;
     out.q_nodes.col(k) = q;
   }
+
+  // The samples are re-projected in the plain metric (the guard shapes the nodes only).
+  if (o.limit_guard) task.setJointWeights(base_weights);
 
   // dq/du and d²q/du² at the nodes by finite differences: fourth-order central stencils
   // inside, second-order next to the ends and fourth-order one-sided at the ends (u̇ = 0
@@ -378,8 +427,9 @@ LiftedPath liftPath(const RobotModel& model, const Scene& scene, const BeltZone&
       // Re-project onto the task: the interpolant is within ~du³ of it; this puts the tip on
       // the path to the tolerance at every sample.
       if (!correct(model, data, task, t, o, qu, dq)) {
-        throw std::runtime_error("liftPath: the task cannot be tracked at u = " + fmtU(u) +
-                                 " while sampling: position error " + fmt(task.positionError()) + " m");
+        throw LiftRefusal("liftPath: the task cannot be tracked at u = " + fmtU(u) +
+                              " while sampling: position error " + fmt(task.positionError()) + " m",
+                          u);
       }
       max_pos = std::max(max_pos, task.positionError());
       max_axis = std::max(max_axis, task.axisError());

@@ -18,6 +18,7 @@
 #include "surfctl/geometry/sphere.hpp"
 #include "surfctl/model/format.hpp"
 #include "surfctl/reference/lead_in_path.hpp"
+#include "surfctl/reference/lift_start.hpp"
 
 namespace surfctl {
 
@@ -525,6 +526,8 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
   // The nearest approach's landing and the moves in contact; the path starts where they end.
   PlannedMoves planned = planMoves(s, model, scene, *belt, q0, *target);
 
+  // The approach's goal: the landing's, else the target's, or the start the path is lifted from.
+  Eigen::VectorXd q_target = planned.landing ? planned.landing->q : target->q;
   std::shared_ptr<const SurfacePath> path;
   std::optional<LiftedPath> lifted;
   const PathSpec& ps = s.task.path;
@@ -551,7 +554,17 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
       lifting.joint_margin = ps.joint_margin;
       lifting.clearance_margin = ps.clearance_margin;
       lifting.time_scaling = ps.time_scaling == "rate_aware" ? TimeScaling::RateAware : TimeScaling::Uniform;
-      lifted = liftPath(model, scene, *belt, *destination, planned.end_q, lifting);
+      // From the target, the lifting may start from another of its IK candidates or a 2π-
+      // equivalent (lift_start.hpp); after a landing or moves it continues where they end.
+      const bool from_target = !planned.landing && planned.moves.empty();
+      LiftStartOptions start_options;
+      start_options.windings = from_target;
+      const LiftStart chosen =
+          chooseLiftStart(model, scene, *belt, *destination,
+                          from_target ? liftStartCandidates(*target) : std::vector<Eigen::VectorXd>{planned.end_q},
+                          q0, lifting, start_options);
+      if (from_target) q_target = chosen.q0;
+      lifted = chosen.lifted;
     } catch (const ScenarioError&) {
       throw;
     } catch (const std::exception& e) {
@@ -560,7 +573,7 @@ BuiltScenario buildScenario(const ScenarioSpec& s) {
   }
 
   TaskPlan plan;
-  plan.q_target = planned.landing ? planned.landing->q : target->q;
+  plan.q_target = q_target;
   for (const PlannedMove& m : planned.moves) {
     plan.moves.push_back(TaskMove{std::make_shared<JointTrajectory>(m.lifted.trajectory), m.route.path, m.hold});
   }

@@ -138,8 +138,17 @@ class Simulation:
                     why = _core.path_border_problem(self.belt, destination)
                     if why:
                         raise ValueError(f"its lead-in: {why}")
-                self.lifted = _core.lift_path_detailed(self.model, self.scene, self.belt, destination, end_q,
-                                                       build_lifting_options(s))
+                # From the target, the lifting may start from another of its IK candidates or a 2π-
+                # equivalent (chooseLiftStart, docs/reference.md); after a landing or moves it continues
+                # where they end.
+                from_target = self.landing is None and not self.moves
+                starts = _core.lift_start_candidates(self.target) if from_target else [end_q]
+                chosen = _core.choose_lift_start(self.model, self.scene, self.belt, destination, starts, self.q0,
+                                                 build_lifting_options(s),
+                                                 _core.LiftStartOptions(windings=from_target))
+                if from_target:
+                    self.q_target = np.array(chosen.q0)
+                self.lifted = chosen.lifted
             except ScenarioError:
                 raise
             except (RuntimeError, ValueError) as exc:

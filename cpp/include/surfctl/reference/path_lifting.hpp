@@ -34,9 +34,10 @@
 // Refusals (std::runtime_error, message naming u and the condition):
 //   the path's tip enters a surface region or an obstacle (region/obstacle index, clearance);
 //   s(u) leaves the surface's parameter bounds;
-//   the reference cannot stay inside the joint-limit margin (joint name, margin);
+//   the reference cannot stay inside the joint-limit margin (joint name, margin): a JointMarginError;
 //   the reference cannot stay collision-free (pair name, clearance): a BodyClearanceError;
 //   the task cannot be tracked: the task Jacobian is singular, or Newton does not converge.
+// The last three depend on q0 and are LiftRefusals (with u); the first two do not.
 // Re-planning is the caller's (pathTipClearance measures a candidate; planContactMove re-plans a
 // move on a BodyClearanceError); shrinkEllipseToClear
 // is the simplest re-plan for an ellipse.
@@ -77,24 +78,57 @@ struct PathLiftingOptions {
   TimeScaling time_scaling = TimeScaling::Uniform;
   int max_corrections = 20;        ///< Newton steps per node
   double start_tolerance = 1e-6;   ///< q0 must solve the task at u = 0 within this (m and rad)
+  /// Spend the redundancy on the joint limits first: inside a joint's barrier zone
+  /// (cost.joint_influence) its weight in the minimum-norm steps falls smoothly (a quintic
+  /// smoothstep, so q(u) stays C²) to limit_guard_floor at joint_margin, so the task moves
+  /// the other joints instead and the joint stops drifting toward its limit wherever the
+  /// null space allows. Off by default: chooseLiftStart (lift_start.hpp) turns it on when
+  /// the plain lifting refuses.
+  bool limit_guard = false;
+  double limit_guard_floor = 1e-3;  ///< in (0, 1]: the weight factor at joint_margin
   MarginCostOptions cost;
+};
+
+/// liftPath's refusals that depend on the start q0 (the reference's joint margins, its
+/// clearances, the task's tracking), with the u where the lifting stopped: another start of
+/// the same path may lift (chooseLiftStart, lift_start.hpp). The refusals of the path itself
+/// (its tip in a region or an obstacle, outside the parameter bounds) are plain
+/// std::runtime_errors: no start changes them.
+class LiftRefusal : public std::runtime_error {
+ public:
+  LiftRefusal(const std::string& message, double u) : std::runtime_error(message), u_(u) {}
+  double u() const { return u_; }  ///< the path parameter of the first node that failed
+
+ private:
+  double u_;
 };
 
 /// liftPath's refusal when the reference cannot be kept collision-free: which pair, how close
 /// and where on the path, so a planner can re-plan around the arm's body (planContactMove).
-/// A std::runtime_error with the same message as before; the other refusals are plain ones.
-class BodyClearanceError : public std::runtime_error {
+class BodyClearanceError : public LiftRefusal {
  public:
   BodyClearanceError(const std::string& message, double u, std::string pair, double clearance)
-      : std::runtime_error(message), u_(u), pair_(std::move(pair)), clearance_(clearance) {}
-  double u() const { return u_; }                   ///< the path parameter of the first node that failed
+      : LiftRefusal(message, u), pair_(std::move(pair)), clearance_(clearance) {}
   const std::string& pair() const { return pair_; }  ///< "link5/2/6 x obstacle 0"
   double clearance() const { return clearance_; }   ///< m, below the clearance margin
 
  private:
-  double u_;
   std::string pair_;
   double clearance_;
+};
+
+/// liftPath's refusal when the reference cannot stay inside the joint-limit margin: which
+/// joint and how close.
+class JointMarginError : public LiftRefusal {
+ public:
+  JointMarginError(const std::string& message, double u, int joint, double margin)
+      : LiftRefusal(message, u), joint_(joint), margin_(margin) {}
+  int joint() const { return joint_; }       ///< index into model.joints()
+  double margin() const { return margin_; }  ///< rad, below the joint margin
+
+ private:
+  int joint_;
+  double margin_;
 };
 
 /// The time scaling of liftPath: u = s(τ) for τ = t/T ∈ [0, 1] (clamped), the quintic

@@ -64,7 +64,9 @@ struct BuiltScenario {
   SimulationOptions options;
   double desired_force = 0.0;  ///< F_d, N
   ScenarioSpec spec;           ///< what it was built from
-  SurfaceIkResult target;      ///< the IK of task.target; plan.q_target = target.q
+  /// The IK of task.target; plan.q_target = target.q, or the start the path is lifted from when
+  /// chooseLiftStart took another of its candidates or a 2π-equivalent (lift_start.hpp).
+  SurfaceIkResult target;
   BodyModel body;              ///< where scene.body_spheres come from, link by link
   std::optional<SurfaceIkResult> start;  ///< the IK of task.start_tool_position (none with start_joints)
   std::shared_ptr<const SurfacePath> path;  ///< null without [task.path]
