@@ -158,6 +158,10 @@ void bind_reference(py::module_& m) {
       .def_readwrite("optimize_iterations", &SurfaceIkOptions::optimize_iterations)
       .def_readwrite("polish_iterations", &SurfaceIkOptions::polish_iterations)
       .def_readwrite("generated_seeds", &SurfaceIkOptions::generated_seeds)
+      .def_readwrite("min_feasible", &SurfaceIkOptions::min_feasible,
+                     "fewer feasible candidates than this: more generated seeds, while they improve")
+      .def_readwrite("adaptive_batch", &SurfaceIkOptions::adaptive_batch)
+      .def_readwrite("max_generated_seeds", &SurfaceIkOptions::max_generated_seeds)
       .def_readwrite("damping", &SurfaceIkOptions::damping)
       .def_readwrite("singular_value_threshold", &SurfaceIkOptions::singular_value_threshold)
       .def_readwrite("max_step", &SurfaceIkOptions::max_step, "rad")

@@ -384,6 +384,9 @@ void checkIkOptions(const char* who, const SurfaceIkOptions& options) {
   requireOption(who, "optimize_iterations", options.optimize_iterations, options.optimize_iterations >= 0, ">= 0");
   requireOption(who, "polish_iterations", options.polish_iterations, options.polish_iterations >= 1, ">= 1");
   requireOption(who, "generated_seeds", options.generated_seeds, options.generated_seeds >= 0, ">= 0");
+  requireOption(who, "min_feasible", options.min_feasible, options.min_feasible >= 0, ">= 0");
+  requireOption(who, "adaptive_batch", options.adaptive_batch, options.adaptive_batch >= 1, ">= 1");
+  requireOption(who, "max_generated_seeds", options.max_generated_seeds, options.max_generated_seeds >= 0, ">= 0");
   requireOption(who, "damping", options.damping, options.damping >= 0.0, ">= 0");
   requireOption(who, "singular_value_threshold", options.singular_value_threshold,
                 options.singular_value_threshold > 0.0, "> 0");
@@ -429,7 +432,7 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
   }
   // Runs: every seed with the margin descent, then (ranking by travel) the caller's seed
   // with the travel descent: the margin descent from the seed drifts towards mid-range,
-  // which is rarely the configuration nearest the seed.
+  // which is rarely the configuration nearest the seed. The adaptive seeds follow.
   const std::size_t runs = seeds.size() + (by_travel && options.travel_gain > 0.0 ? 1 : 0);
 
   // The barrier terms need exact clearances within their influence distance only.
@@ -438,9 +441,9 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
   Candidate best;
   int feasible = 0;
   result.candidates.clear();
-  for (std::size_t run = 0; run < runs; ++run) {
-    const bool travel_descent = run == seeds.size();
-    const std::size_t si = travel_descent ? 0 : run;
+  // One run: seed si with the margin descent (or the travel descent), polished and measured;
+  // true when it is the new best.
+  const auto run = [&](std::size_t si, bool travel_descent) {
     Eigen::VectorXd q = seeds[si];
     clampToLimits(model, q);
     // Phase 1: converge the task while descending the margin cost in the null space.
@@ -509,7 +512,27 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
     view.min_joint_margin = c.joints.min_margin;
     view.min_clearance = c.min_clearance;
     result.candidates.push_back(std::move(view));
-    if (best.seed_index < 0 || better(c, best, by_travel)) best = std::move(c);
+    const bool improved = best.seed_index < 0 || better(c, best, by_travel);
+    if (improved) best = std::move(c);
+    return improved;
+  };
+  for (std::size_t r = 0; r < runs; ++r) run(r == seeds.size() ? 0 : r, r == seeds.size());
+
+  // Where the feasible set is small, search before refusing: more generated seeds, a batch at
+  // a time, while a batch still improves the best candidate or adds a feasible one.
+  int added = 0;
+  const int first_generated = options.generated_seeds;
+  while (feasible < options.min_feasible && first_generated + added < options.max_generated_seeds) {
+    const int batch = std::min(options.adaptive_batch, options.max_generated_seeds - first_generated - added);
+    std::vector<Eigen::VectorXd> more = generatedSeeds(model, p_d, first_generated + added + batch);
+    const int feasible_before = feasible;
+    bool improved = false;
+    for (std::size_t k = static_cast<std::size_t>(first_generated + added); k < more.size(); ++k) {
+      seeds.push_back(std::move(more[k]));
+      improved = run(seeds.size() - 1, false) || improved;
+    }
+    added += batch;
+    if (!improved && feasible == feasible_before) break;
   }
 
   result.q = best.q;
@@ -527,10 +550,14 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
   result.feasible_seeds = feasible;
 
   if (!best.feasible) {
+    bool best_violation = false;  // the best converged: its violation of the margins is the least
     std::string msg = std::string(who) + ": no feasible q_d for " + what + " (tip centre " + fmtVec(p_d) +
-                      ", tool axis " + fmtVec(a_d) + ") from " +
-                      std::to_string(seeds.size()) + " seeds; best candidate (seed " +
-                      std::to_string(best.seed_index) + "): ";
+                      ", tool axis " + fmtVec(a_d) + ") from " + std::to_string(seeds.size()) + " seeds" +
+                      (added > 0 ? " (" + std::to_string(added) + " generated after the first " +
+                                         std::to_string(seeds.size() - static_cast<std::size_t>(added)) +
+                                         ", until a batch no longer improved)"
+                                   : "") +
+                      "; best candidate (seed " + std::to_string(best.seed_index) + "): ";
     if (!best.converged) {
       // Say which half of the task failed and by how much: a position miss means the point
       // is out of reach; an axis miss alone means the arm reaches it but cannot hold the tool
@@ -554,6 +581,7 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
     } else if (best.joints.min_margin < options.joint_margin) {
       msg += "joint " + model.joints()[static_cast<std::size_t>(best.joints.joint)].name + " margin " +
              fmt(best.joints.min_margin) + " rad < required " + fmt(options.joint_margin) + " rad";
+      best_violation = true;
       if (best.min_clearance < options.clearance_margin) {
         msg += "; also clearance '" + best.min_clearance_pair + "' = " + fmt(best.min_clearance) + " m < required " +
                fmt(options.clearance_margin) + " m";
@@ -561,6 +589,10 @@ void solveTask(const char* who, const RobotModel& model, const Scene& scene, con
     } else {
       msg += "clearance '" + best.min_clearance_pair + "' = " + fmt(best.min_clearance) + " m < required " +
              fmt(options.clearance_margin) + " m";
+      best_violation = true;
+    }
+    if (best_violation) {
+      msg += " (the least violation of the " + std::to_string(result.candidates.size()) + " candidates)";
     }
     throw std::runtime_error(msg);
   }

@@ -159,6 +159,13 @@ struct SurfaceIkOptions {
   int optimize_iterations = 200;  ///< per seed: task step + null-space margin descent
   int polish_iterations = 60;     ///< per seed: task only (Newton), until the tolerances hold
   int generated_seeds = 16;       ///< deterministic seeds tried in addition to the caller's
+  /// Where the feasible set is small (fewer than min_feasible feasible candidates after the
+  /// caller's and the generated seeds), more generated seeds follow, adaptive_batch at a time,
+  /// while a batch improves the best candidate or adds a feasible one, up to
+  /// max_generated_seeds generated in all (≤ generated_seeds: no search beyond them).
+  int min_feasible = 3;
+  int adaptive_batch = 8;
+  int max_generated_seeds = 64;
   /// Damping of the least squares, applied only near singularities (it fades in below this
   /// smallest singular value of the task Jacobian), so the polish converges quadratically.
   double damping = 0.05;
@@ -201,7 +208,7 @@ struct SurfaceIkResult {
   std::string min_clearance_pair;
   int seed_index = -1;    ///< which seed won: 0 is the caller's seed when one was given
   bool travel_descent = false;  ///< the winner is the caller's seed's travel-time candidate
-  int seeds_tried = 0;
+  int seeds_tried = 0;      ///< the caller's and every generated seed, the adaptive ones too
   int feasible_seeds = 0;   ///< feasible candidates (the travel candidate counts too)
   /// T = max_i |q_i − seed_i| / u_max,i of q from the caller's seed (s); 0 without a seed.
   double travel_time = 0.0;
@@ -214,7 +221,8 @@ struct SurfaceIkResult {
 /// empty for none) is tried first, e.g. the current configuration; the generated seeds
 /// follow. Deterministic. Throws std::invalid_argument for bad inputs (seed size, options,
 /// s2 outside the surface's bounds) and std::runtime_error when no seed gives a feasible
-/// q_d, naming the condition that failed for the best candidate.
+/// q_d, naming how many seeds were tried and the condition that failed for the best
+/// candidate (the least violation of the margins).
 SurfaceIkResult solveSurfaceTarget(const RobotModel& model, const Scene& scene, const BeltZone& belt,
                                    const Eigen::Vector2d& s1s2, const Eigen::VectorXd& seed = Eigen::VectorXd(),
                                    const SurfaceIkOptions& options = SurfaceIkOptions());
