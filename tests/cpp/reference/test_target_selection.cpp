@@ -163,5 +163,34 @@ TEST(TargetSelection, RejectsANegativeTravelGain) {
   }
 }
 
+TEST(TargetSelection, WhereNoCandidateIsFeasibleTheSolverSearchesMoreSeedsAndSaysHowMany) {
+  const Paper s = paper();
+  const Eigen::Vector3d target = test::paperSpec().task.target;
+  SurfaceIkOptions options;
+  options.joint_margin = 1.7;  // more than j2's half range (1.6 rad): no configuration keeps it
+  options.generated_seeds = 4;
+  try {
+    solveSurfaceTarget(s.model, s.scene, s.belt, target, s.q0, options);
+    FAIL() << "expected a refusal";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    // The caller's seed and 4 generated ones, then batches of 8 while a batch improves.
+    EXPECT_NE(m.find("generated after the first 5, until a batch no longer improved"), std::string::npos) << m;
+    EXPECT_NE(m.find("margin"), std::string::npos) << m;
+    EXPECT_NE(m.find("the least violation of the"), std::string::npos) << m;
+  }
+  options.max_generated_seeds = 4;  // no search beyond the generated seeds
+  try {
+    solveSurfaceTarget(s.model, s.scene, s.belt, target, s.q0, options);
+    FAIL() << "expected a refusal";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("from 5 seeds; best candidate"), std::string::npos) << e.what();
+  }
+  // A feasible set as large as min_feasible needs no search: the paper's target as before.
+  const SurfaceIkResult r = solveSurfaceTarget(s.model, s.scene, s.belt, target, s.q0);
+  EXPECT_EQ(r.seeds_tried, 17);
+  EXPECT_GE(r.feasible_seeds, SurfaceIkOptions().min_feasible);
+}
+
 }  // namespace
 }  // namespace surfctl
