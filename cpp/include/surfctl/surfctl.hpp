@@ -35,6 +35,7 @@
 // reference
 #include "surfctl/reference/joint_trajectory.hpp"
 #include "surfctl/reference/path_border.hpp"
+#include "surfctl/reference/lift_start.hpp"
 #include "surfctl/reference/path_lifting.hpp"
 #include "surfctl/reference/surface_ik.hpp"
 #include "surfctl/reference/surface_path.hpp"
