@@ -263,3 +263,20 @@ def test_a_log_npz_is_recognized_by_its_content(run_dir, tmp_path):
     renamed.write_bytes((run_dir / "log.npz").read_bytes())
     assert log_file(renamed) == renamed
     assert zipfile.is_zipfile(renamed)
+
+
+def test_summary_judges_a_saved_run_again(run_dir, tmp_path):
+    """`surfctl summary RUN` prints the claims table the run printed, with the same exit code."""
+    r = _surfctl("summary", str(run_dir), cwd=tmp_path)
+    assert r.returncode == 1, r.stdout + r.stderr  # the short run's claims fail, as the run's did
+    assert "Traceback" not in r.stderr
+    saved = json.loads((run_dir / "summary.json").read_text())
+    for claim in saved["claims"]:
+        assert any(line.startswith(claim["name"]) and claim["status"].upper().replace("N/A", "n/a") in line
+                   for line in r.stdout.splitlines()), claim["name"]
+    assert "NOT PASSED" in r.stdout and "note: summary.json" not in r.stdout
+    assert _surfctl("summary", str(run_dir), "--no-fail", cwd=tmp_path).returncode == 0
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    bad = _surfctl("summary", str(empty), cwd=tmp_path)
+    assert bad.returncode == 2 and "without a log.npz" in bad.stderr and "Traceback" not in bad.stderr

@@ -9,6 +9,7 @@
                                             (docs/sweeps.md)
     surfctl replay LOG [--out FILE]         the animated 3-D replay of a saved run (one HTML file);
                                             LOG is a log.npz or the run's directory
+    surfctl summary LOG                     the claims table of a saved run, judged again from its log
 
 run, check and sweep take --set KEY=VALUE (repeatable): a dotted key of the scenario file and a
 TOML value, checked like the file's own values (task.desired_force=3, plant.type=kinematic).
@@ -193,6 +194,41 @@ def _replay(args) -> int:
     return EXIT_OK
 
 
+def _summary(args) -> int:
+    """The claims of a saved run, computed again from its log.npz (and timing.npz beside it)."""
+    from ..run.log import Log
+    from ..run.summary import format_summary, summarize
+    from ..scenario.spec import Scenario
+
+    with reading_input(prefix="summary "):
+        path = log_file(args.log)
+        log = Log.from_npz(path)
+        spec = log.meta.get("scenario_spec")
+        if spec is None:
+            raise InputError(f"summary {str(path)!r}: the log carries no scenario (scenario_spec); expected a log.npz "
+                             "written by surfctl run")
+        scenario = Scenario.from_dict(spec)
+        timing = path.parent / "timing.npz"
+        if timing.is_file():  # the wall-clock figures, kept out of the deterministic log
+            with np.load(str(timing), allow_pickle=False) as t:
+                if "controller_us" in t.files and len(t["controller_us"]) == len(log):
+                    log.arrays["controller_us"] = t["controller_us"]
+                if "wall_time" in t.files:
+                    log.meta["wall_time"] = float(t["wall_time"])
+    summary = summarize(log, scenario)
+    print(f"run {str(path.parent)!r}: scenario {scenario.name!r}, {len(log)} rows")
+    print(format_summary(summary))
+    saved = path.parent / "summary.json"
+    if saved.is_file():
+        before = json.loads(saved.read_text(encoding="utf-8")).get("passed")
+        if before is not None and bool(before) != bool(summary["passed"]):
+            print(f"note: summary.json beside the log says passed = {before}; the log judged again says "
+                  f"{summary['passed']} (the claims' definitions have changed since it was written)")
+    if not summary["passed"] and not args.no_fail:
+        return EXIT_FAILED
+    return EXIT_OK
+
+
 def _model(args) -> int:
     robot = args.robot
     with reading_input(prefix="model: "):
@@ -210,7 +246,8 @@ def _model(args) -> int:
     return EXIT_OK
 
 
-COMMANDS = {"model": _model, "check": _check, "run": _run, "sweep": sweep_command, "replay": _replay}
+COMMANDS = {"model": _model, "check": _check, "run": _run, "sweep": sweep_command, "replay": _replay,
+            "summary": _summary}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -237,6 +274,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_sweep_arguments(sub.add_parser("sweep", help="run many variants of a scenario in parallel, one results "
                                                      "table (docs/sweeps.md)"))
     _add_replay_parser(sub)
+    p_summary = sub.add_parser("summary", help="print the claims table of a saved run, judged again from its log")
+    p_summary.add_argument("log", help="a log.npz written by `surfctl run`, or the run's directory that holds it")
+    p_summary.add_argument("--no-fail", action="store_true", help="exit 0 even when a claim fails")
     return parser
 
 
