@@ -89,3 +89,14 @@ def test_the_wall_scenario_sets_up(paper_dict):
     start = np.array(_wall(paper_dict).task.start_tool_position)
     assert sim.surface.border_insets(start)[0].min() < 0.0
     assert copy.deepcopy(paper_dict)["surface"]["type"] == "ellipsoid"  # the fixture is untouched
+
+
+def test_a_path_off_a_closed_surfaces_parameters_is_not_called_a_border_problem():
+    """An ellipse in (longitude, latitude) past the ellipsoid's pole: the message speaks of the
+    parameter range and the pole, not of a border margin (a closed surface has no border)."""
+    with pytest.raises(surfctl.ScenarioError) as info:
+        surfctl.Simulation(surfctl.load_scenario("paper", overrides={"task.path.radii_s1s2": [0.4, 3.0]}))
+    message = str(info.value)
+    assert info.value.field == "task.path"
+    assert "leaves the Ellipsoid's parameter range at u = " in message and "ends at a pole" in message
+    assert "border" not in message and "Open surfaces" not in message
