@@ -171,7 +171,14 @@ TEST(PaperScenario, ControlAndPlantStepsAllocateNothing) {
   if (!test::AllocationCounter::available()) GTEST_SKIP();
   const PaperScenario& s = paper();
   Simulation sim(s.model, s.scene, s.belt, s.plan, s.params, s.options, s.q0);
-  // Warm up through the approach into contact, then count over stabilization.
+  // The approach's hover stage (the hover barrier in every evaluation), after one warm-up step.
+  ASSERT_GT(s.plan.q_above.size(), 0) << "paper.toml touches down from a hover point";
+  ASSERT_TRUE(sim.step());
+  test::AllocationCounter hover_counter;
+  for (int k = 0; k < 600; ++k) ASSERT_TRUE(sim.step());
+  EXPECT_EQ(hover_counter.count(), 0u);
+  EXPECT_TRUE(sim.controller().diagnostics().above) << "still heading for the hover point";
+  // Then on through the descent into contact, and count over stabilization.
   for (int k = 0; k < 1200 && sim.step(); ++k) {
   }
   ASSERT_GE(sim.contactStep(), 0) << "the tip should be in contact by now";
