@@ -45,7 +45,7 @@ def test_paper_scenario_meets_every_claim(paper_run):
     # sub-step per period, docs/plant.md §9):
     # joint margin 0.291 rad, obstacle clearance 0.0233 m (the forearm passing O1 inside its 0.1 m
     # influence distance), region clearance 0.134 m, contact at step 1020 (the soft touch-down from
-    # the hover point; 933 with task.touchdown = "direct"), peak force 2.183 N, stabilization
+    # the hover point; 971 with task.touchdown = "direct"), peak force 2.183 N, stabilization
     # 8.0e-14 m and 2.0000 N, tracking from 0.18992 m to 4.26e-5 m (second half; 1.06e-5 m with
     # five sub-steps) at 2.0001 N; max ratio 0.9803 with the midpoint torque.
     assert summary["max_joint_velocity_ratio"] <= 0.99
