@@ -3,6 +3,8 @@
 //
 // NavigationParams is keyword-constructible (`NavigationParams(kappa=3.0)`); every field is
 // a read-write attribute, and an unknown keyword is a TypeError naming it.
+#include <cmath>
+
 #include <pybind11/stl.h>
 
 #include "array_checks.hpp"
@@ -104,6 +106,16 @@ void bind_navigation(py::module_& m) {
           },
           py::arg("mode"), py::arg("q"), py::arg("q_d"), py::arg("qd_d"),
           "V, phi, grad_z V, dV/dt and the factors at q for the destination (q_d, qd_d)")
+      .def_property(
+          "hover_barrier", &NavigationFunction::hoverBarrier,
+          [](NavigationFunction& self, double d) {
+            if (!std::isfinite(d) || d < 0.0) {
+              throw py::value_error("NavigationFunction.hover_barrier: got " + std::to_string(d) +
+                                    ", expected a finite influence distance >= 0 (0: no barrier)");
+            }
+            self.setHoverBarrier(d);
+          },
+          "d_H (m) of the hover barrier beta_H of mode A (0: none; docs/navigation.md §1)")
       .def_property_readonly("last", [](const NavigationFunction& self) { return NavigationEvaluation(self.last()); })
       .def_property_readonly("params", [](const NavigationFunction& self) { return self.params(); })
       .def_property_readonly("dof", &NavigationFunction::dof)
