@@ -8,8 +8,8 @@ reports, per run: the wall time, the real-time factor, the median / p99 / max of
 `controller_us` (the controller step inside the run) and whether every claim holds.
 `--earlier-loop` runs the paper loop used before it was moved near O1 (7355 steps, uniform
 time scaling), so that a build from before that change and one from after compare the same run.
-Wall times depend on the machine and its load: compare rows of one session only
-(bench/README.md, "The whole run, before and after").
+Wall times depend on the machine and its load: compare rows of one sitting only
+(bench/README.md, "Method").
 """
 from __future__ import annotations
 

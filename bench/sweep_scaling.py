@@ -1,4 +1,4 @@
-"""Runs per minute of a fixed 16-variant sweep with 1 and 2 workers, in one session (bench/README.md).
+"""Runs per minute of a fixed 16-variant sweep with 1 and 2 workers, alternating (bench/README.md).
 
     python bench/sweep_scaling.py                     # local engine, workers 1 then 2
     python bench/sweep_scaling.py --engine dask       # the same on a Dask LocalCluster
