@@ -28,7 +28,7 @@ def _row(i, force, status, passed=False, **claims):
 
 def _rows():
     rows = [
-        _row(0, 2.0, "ran", True, max_normal_force=(2.4, "pass"), task_complete=(1.0, "pass")),
+        _row(0, 2.0, "ran", True, max_normal_force=(2.4, "pass"), task_complete=(None, "pass")),
         _row(1, 3.0, "ran", max_normal_force=(5.1, "fail"), task_complete=(None, "fail")),
         _row(2, 4.0, "ran", max_normal_force=(None, "fail"), task_complete=(None, "fail")),
         _row(3, 5.0, "refused"),
@@ -67,8 +67,11 @@ def test_failed_claims_are_drawn_at_their_value_or_labelled_no_value(fig):
     assert [p[1] for p in pts if p[0] == "claim failed, no value"] == [4.0]
     assert "no value" in [t.get_text() for t in force_ax.texts]
     assert force_ax.get_title() == "max_normal_force: 1 pass, 2 fail"
-    # task_complete: one pass with a value, two failures without one.
-    assert sorted(p[1] for p in _markers(complete_ax) if p[0] == "claim failed, no value") == [3.0, 4.0]
+    # task_complete has no value column: its pass and its failures are all at the top edge.
+    complete = _markers(complete_ax)
+    assert sorted(p[1] for p in complete if p[0] == "claim failed, no value") == [3.0, 4.0]
+    assert [p[1] for p in complete if p[0] == "claim passed, no value"] == [2.0]
+    assert [t.get_text() for t in complete_ax.texts].count("no value") == 2
     assert complete_ax.get_title() == "task_complete: 1 pass, 2 fail"
 
 
@@ -86,7 +89,8 @@ def test_the_title_and_legend_count_and_name_everything(fig):
     assert fig._suptitle.get_text() == ("6 variants: 3 ran, 1 of them passed every claim, 2 refused, 1 crashed")
     (legend,) = fig.legends
     assert [t.get_text() for t in legend.get_texts()] == [
-        "claim passed", "claim failed", "claim failed, no value", "variant refused", "variant crashed"]
+        "claim passed", "claim failed", "claim failed, no value", "claim passed, no value", "variant refused",
+        "variant crashed"]
 
 
 def test_a_sweep_in_which_no_run_passed_shows_only_failures(tmp_path):

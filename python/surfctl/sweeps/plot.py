@@ -2,9 +2,10 @@
 
 A point is one run: a green dot where its claim passed, a red cross where it failed. A failed
 claim without a value (a stage that did not complete) is a red cross at the top edge of the
-panel labelled "no value". Refused and crashed variants have no claim values: they are drawn
-at the bottom edge of every panel, at their varied value, as a grey square labelled "refused"
-or a black X labelled "crashed". The title counts the variants (ran, passed, refused,
+panel labelled "no value"; a passed claim that has no value column (``task_complete``) is a
+green dot there. Refused and crashed variants have no claim values: they are drawn at the
+bottom edge of every panel, at their varied value, as a grey square labelled "refused" or a
+black X labelled "crashed". The title counts the variants (ran, passed, refused,
 crashed), each panel's title counts its claim's passes and failures, and a legend names the
 markers. A key whose values are all numbers is a numeric axis; any other key (a plant type, an
 array) gets one position per distinct value, in the sweep's order.
@@ -26,11 +27,13 @@ MARKERS = {
     "pass": ("claim passed", "o", "tab:green"),
     "fail": ("claim failed", "x", "tab:red"),
     "no value": ("claim failed, no value", "x", "tab:red"),
+    "pass, no value": ("claim passed, no value", "o", "tab:green"),
     "refused": ("variant refused", "s", "tab:gray"),
     "crashed": ("variant crashed", "X", "black"),
 }
 #: Heights in axes fractions: failed claims without a value (top edge); refused and crashed variants (bottom).
-_EDGE_Y = {"no value": 0.94, "refused": 0.06, "crashed": 0.18}
+_EDGE_Y = {"no value": 0.94, "pass, no value": 0.94, "refused": 0.06, "crashed": 0.18}
+_EDGE_TEXT = {"no value": "no value", "refused": "refused", "crashed": "crashed"}  # a claim passed needs no word
 
 
 def _is_number(v: Any) -> bool:
@@ -51,8 +54,8 @@ def _edge_points(ax: Any, xs: Sequence[Any], kind: str) -> None:
     edge = ax.get_xaxis_transform()
     y = _EDGE_Y[kind]
     ax.plot(xs, [y] * len(xs), linestyle="none", marker=marker, color=colour, transform=edge, label=label, zorder=3)
-    for x in sorted(set(xs), key=str):
-        ax.annotate(kind, (x, y), xycoords=edge, xytext=(5, 0), textcoords="offset points", fontsize=6,
+    for x in sorted(set(xs), key=str) if kind in _EDGE_TEXT else ():
+        ax.annotate(_EDGE_TEXT[kind], (x, y), xycoords=edge, xytext=(5, 0), textcoords="offset points", fontsize=6,
                     color=colour, va="center")
 
 
@@ -78,7 +81,7 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], varied_keys: Sequence[str], cla
     claims = [c for c in claim_names if any(r.get(f"claim.{c}") in ("pass", "fail") for r in ran)]
     keys = list(varied_keys) or ["(none)"]
     n_rows, n_cols = max(len(claims), 1), len(keys)
-    fig, axes = plt.subplots(n_rows, n_cols, figsize=(3.2 * n_cols + 0.8, 1.9 * n_rows + 1.2), squeeze=False)
+    fig, axes = plt.subplots(n_rows, n_cols, figsize=(max(3.2 * n_cols + 0.8, 6.4), 1.9 * n_rows + 1.4), squeeze=False)
     used = set()
     for j, key in enumerate(keys):
         all_values = [r.get(key) for r in rows] if key != "(none)" else [0] * len(rows)
@@ -97,6 +100,8 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], varied_keys: Sequence[str], cla
             ax = axes[i][j]
             claim = claims[i] if claims else None
             ax.margins(y=0.3)  # room at the edges for the points without a value
+            if claim is None or not any(_has_value(r.get(claim)) for r in ran):
+                ax.set_yticks([])  # nothing on this panel has a value: a y scale would mean nothing
             if claim is not None:
                 status = {r["id"]: r.get(f"claim.{claim}") for r in ran}
                 for kind in ("pass", "fail"):
@@ -106,11 +111,11 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], varied_keys: Sequence[str], cla
                         ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=16 if kind == "pass" else 22,
                                    marker=marker, color=colour, label=label, zorder=3)
                         used.add(kind)
-                missing = [x_of(r) for r in ran if status[r["id"]] == "fail" and not _has_value(r.get(claim))]
-                if missing:
-                    label, marker, colour = MARKERS["no value"]
-                    _edge_points(ax, missing, "no value")
-                    used.add("no value")
+                for kind, edge_kind in (("pass", "pass, no value"), ("fail", "no value")):
+                    missing = [x_of(r) for r in ran if status[r["id"]] == kind and not _has_value(r.get(claim))]
+                    if missing:
+                        _edge_points(ax, missing, edge_kind)
+                        used.add(edge_kind)
                 n_pass = sum(1 for s in status.values() if s == "pass")
                 n_fail = sum(1 for s in status.values() if s == "fail")
                 ax.set_title(f"{claim}: {n_pass} pass, {n_fail} fail", fontsize=7)
@@ -136,10 +141,10 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], varied_keys: Sequence[str], cla
     handles = [Line2D([], [], linestyle="none", marker=MARKERS[k][1], color=MARKERS[k][2], label=MARKERS[k][0])
                for k in MARKERS if k in used]
     if handles:
-        fig.legend(handles=handles, loc="upper center", ncol=len(handles), fontsize=7, frameon=False,
-                   bbox_to_anchor=(0.5, 1 - 0.32 / fig.get_figheight()))
+        fig.legend(handles=handles, loc="upper center", ncol=min(len(handles), 3), fontsize=7, frameon=False,
+                   bbox_to_anchor=(0.5, 1 - 0.3 / fig.get_figheight()))
     fig.suptitle(_counts_title(rows), fontsize=9)
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.5 / fig.get_figheight()))  # room for the title and the legend
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.75 / fig.get_figheight()))  # room for the title and the legend
     return fig
 
 
