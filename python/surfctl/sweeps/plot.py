@@ -99,7 +99,7 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], varied_keys: Sequence[str], cla
         for i in range(n_rows):
             ax = axes[i][j]
             claim = claims[i] if claims else None
-            ax.margins(y=0.3)  # room at the edges for the points without a value
+            ax.margins(x=0.12, y=0.3)  # room at the edges for the points without a value and their labels
             if claim is None or not any(_has_value(r.get(claim)) for r in ran):
                 ax.set_yticks([])  # nothing on this panel has a value: a y scale would mean nothing
             if claim is not None:
@@ -138,13 +138,14 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], varied_keys: Sequence[str], cla
             if i == n_rows - 1:
                 ax.set_xlabel(key, fontsize=8)
             ax.grid(alpha=0.3)
+    height = fig.get_figheight()
     handles = [Line2D([], [], linestyle="none", marker=MARKERS[k][1], color=MARKERS[k][2], label=MARKERS[k][0])
                for k in MARKERS if k in used]
     if handles:
         fig.legend(handles=handles, loc="upper center", ncol=min(len(handles), 3), fontsize=7, frameon=False,
-                   bbox_to_anchor=(0.5, 1 - 0.3 / fig.get_figheight()))
-    fig.suptitle(_counts_title(rows), fontsize=9)
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.75 / fig.get_figheight()))  # room for the title and the legend
+                   bbox_to_anchor=(0.5, 1 - 0.32 / height))
+    fig.suptitle(_counts_title(rows), fontsize=9, y=1 - 0.08 / height, va="top")
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.8 / height))  # room for the title and the legend (in inches)
     return fig
 
 
