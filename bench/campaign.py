@@ -310,9 +310,11 @@ def hard_stop(stop_reason: str) -> bool:
 
 
 def hard_failures(summary: Dict[str, Any], stop_reason: str = "") -> List[str]:
-    """The hard claims a run's summary fails (n/a claims do not count), and "stopped: <reason>"
-    for a stop that is itself a hard failure (a body sphere or the tip inside the surface, ...)."""
-    failed = [c["name"] for c in summary["claims"] if c["name"] in HARD_CLAIMS and c["status"] == "fail"]
+    """The hard claims a run's summary fails (n/a claims do not count; max_normal_force without a
+    value is a run that never touched, not a peak), and "stopped: <reason>" for a stop that is
+    itself a hard failure (a body sphere or the tip inside the surface, ...)."""
+    failed = [c["name"] for c in summary["claims"] if c["name"] in HARD_CLAIMS and c["status"] == "fail"
+              and not (c["name"] == "max_normal_force" and c.get("value", 0.0) is None)]  # no contact: no peak
     if hard_stop(stop_reason):
         failed.append("stopped: " + stop_reason.split(" (")[0])
     return failed

@@ -90,8 +90,10 @@ def test_a_body_to_surface_stop_is_a_hard_failure(campaign):
     timeout = "the approach (mode A) did not reach the belt zone before approach_timeout"
     assert campaign.hard_failures({"claims": met}, timeout) == []
     assert campaign.classify({"claims": met}, timeout).startswith("stopped: ")
-    peak = met + [{"name": "max_normal_force", "status": "fail"}]
+    peak = met + [{"name": "max_normal_force", "status": "fail", "value": 2.0}]
     assert campaign.classify({"claims": peak}, "") == "hard: max_normal_force"
+    untouched = met + [{"name": "max_normal_force", "status": "fail", "value": None}]  # never touched: no peak
+    assert campaign.classify({"claims": untouched}, timeout).startswith("stopped: the approach")
 
 
 def test_refused_scenarios_count_in_the_headline_denominator(campaign):
