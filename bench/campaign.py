@@ -262,16 +262,30 @@ def search_ik(model, position, axis, joint_margin: float, starts: int = IK_CHECK
 
 def confirm_refusal(scenario, reason: str, message: str) -> Dict[str, str]:
     """Whether a refusal is confirmed independently: {"confirmed": "geometric" (the geometric
-    condition recomputed or re-read holds), "ik search" (search_ik finds no configuration) or ""
+    condition recomputed or re-read holds: for an IK refusal, the goal's tip within the clearance
+    margin of a region or an obstacle), "ik search" (search_ik finds no configuration) or ""
     (not confirmed), "check": what was checked}."""
     task = scenario.task
     if reason in ("task.start_tool_position", "task.target"):
         goal = _IK_GOAL.search(message)
         if goal is None:
             return {"confirmed": "", "check": "no IK goal in the message"}
+        tip = _vector(goal.group(1))
+        options = surfctl._core.SurfaceIkOptions()
+        # The tip's clearance from a region or an obstacle does not depend on q: a goal within
+        # the clearance margin of one is refused whatever the arm does.
+        tip_radius = float(scenario.robot.tip_radius)
+        near = [(float(build_obstacle(o).clearance(tip, tip_radius).value), f"obstacle {k}")
+                for k, o in enumerate(scenario.obstacles)]
+        near += [(float(surfctl._core.SurfaceRegion(r.center, r.radius).clearance(tip, tip_radius).value), f"region {k}")
+                 for k, r in enumerate(scenario.regions)]
+        if near and min(near)[0] < options.clearance_margin:
+            value, what = min(near)
+            return {"confirmed": "geometric", "check": f"the tip at the goal has clearance {value:.4g} m from {what}, "
+                    f"below the {options.clearance_margin:g} m clearance margin whatever the arm does"}
         model = build_model(scenario)
-        margin = float(surfctl._core.SurfaceIkOptions().joint_margin)
-        found = search_ik(model, _vector(goal.group(1)), _vector(goal.group(2)), margin)
+        margin = float(options.joint_margin)
+        found = search_ik(model, tip, _vector(goal.group(2)), margin)
         if found["found"]:
             return {"confirmed": "", "check": f"search_ik found a configuration (start {found['starts']}); the "
                     "refusal rests on the clearances or on the set-up's own search"}
