@@ -123,3 +123,24 @@ def test_the_ik_search_finds_a_reachable_pose_and_not_an_unreachable_one(campaig
     assert found["found"], found
     far = campaign.search_ik(model, T[:3, 3] + [3.0, 0.0, 0.0], T[:3, 2], 0.1, starts=4)
     assert not far["found"] and far["position_error"] > 1.0
+
+
+def test_an_ik_refusal_is_proved_confirmed_or_not_by_its_independent_check(campaign):
+    import numpy as np
+    import surfctl
+
+    scenario = surfctl.load_scenario(surfctl.data_path("paper.toml"))
+    sim = surfctl.Simulation(scenario)
+    T = sim.model.forward_kinematics(sim.q_target)
+
+    def refusal(tip, axis):
+        return (f"task.target: got (...): no feasible target configuration: solveSurfaceTarget: no feasible q_d "
+                f"(tip centre ({', '.join(map(str, tip))}), tool axis ({', '.join(map(str, axis))})) from 25 seeds")
+
+    region = np.asarray(scenario.regions[0].center)  # the tip inside a region: refused whatever the arm does
+    assert campaign.confirm_refusal(scenario, "task.target", refusal(region, T[:3, 2]))["confirmed"] == "geometric"
+    far = campaign.confirm_refusal(scenario, "task.target", refusal(T[:3, 3] + [0.0, 0.0, 2.5], T[:3, 2]))
+    assert far["confirmed"] == "ik search", far
+    reachable = campaign.confirm_refusal(scenario, "task.target", refusal(T[:3, 3], T[:3, 2]))
+    assert reachable["confirmed"] == "" and "found a configuration" in reachable["check"]
+    assert campaign.confirm_refusal(scenario, "task.target", "no goal named")["confirmed"] == ""
