@@ -6,7 +6,9 @@
 namespace surfctl {
 
 double hoverGap(const BeltZone& belt) {
-  return (belt.delta() - belt.epsD()) + std::max(belt.delta(), kMinHoverClearance);
+  // Outside the belt (g2 lies δ − ε_d above the surface) and above the surface itself: where
+  // ε_d > δ, g2 is inside the surface and the surface is the nearer bound.
+  return std::max(belt.delta() - belt.epsD(), 0.0) + std::max(belt.delta(), kMinHoverClearance);
 }
 
 double hoverInfluence(const BeltZone& belt) { return 0.5 * std::max(belt.delta(), kMinHoverClearance); }

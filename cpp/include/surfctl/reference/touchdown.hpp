@@ -6,7 +6,7 @@
 //
 // The hover tip centre is on the target's normal, at the gap hoverGap(belt) above the surface,
 // the tool axis along −N as at the target: outside the belt (whose outer level g2 lies δ − ε_d
-// above the surface) by max(δ, kMinHoverClearance). The IK starts from the target's q and ranks
+// above the surface) and above the surface by at least max(δ, kMinHoverClearance). The IK starts from the target's q and ranks
 // its candidates by the travel time from it, so the hover configuration is the target's own
 // family of joint solutions, and the descent a short joint-space move along the normal.
 #include <Eigen/Core>
@@ -22,8 +22,8 @@ namespace surfctl {
 /// m: the least distance of the hover point outside the belt.
 constexpr double kMinHoverClearance = 0.02;
 
-/// The hover gap, m: how far above the surface the hover tip sphere is, (δ − ε_d) + max(δ, 0.02 m),
-/// i.e. max(δ, 0.02 m) outside the belt's outer level g2.
+/// The hover gap, m: how far above the surface the hover tip sphere is, max(δ − ε_d, 0) + max(δ, 0.02 m):
+/// at least max(δ, 0.02 m) outside the belt's outer level g2 and above the surface.
 double hoverGap(const BeltZone& belt);
 /// d_H of the hover barrier (NavigationFunction::setHoverBarrier), m: half the hover point's
 /// distance outside g2, so the barrier is 1 within TaskPlan::above_radius (0.01 m) of the hover
