@@ -156,3 +156,14 @@ def test_joint_trajectory_from_arrays():
     c = _core.JointTrajectory.constant([0.1, 0.2, 0.3])
     assert c.duration == 0.0
     np.testing.assert_array_equal(c.sample(12.0)[0], [0.1, 0.2, 0.3])
+
+
+def test_the_raster_turns_reach_the_documented_distance_beyond_the_rectangle():
+    """docs/scenario-format.md: the turn-arounds reach 1.031 x the pass spacing beyond width_s1."""
+    for width, height, passes in ((0.3, 0.16, 3), (0.4, 0.2, 5), (0.2, 0.3, 4)):
+        path = _core.RasterPath([0.1, -0.2], width, height, passes)
+        s = np.array([path.params(u) for u in np.linspace(0.0, 1.0, 20001)])
+        spacing = height / (passes - 1)
+        assert s[:, 0].max() - (0.1 + width) == pytest.approx(1.031 * spacing, rel=1e-3)
+        assert 0.1 - s[:, 0].min() == pytest.approx(1.031 * spacing, rel=1e-3)
+        assert s[:, 1].min() == pytest.approx(-0.2, abs=1e-12) and s[:, 1].max() == pytest.approx(-0.2 + height)
