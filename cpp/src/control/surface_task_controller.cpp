@@ -139,6 +139,7 @@ SurfaceTaskController::SurfaceTaskController(std::shared_ptr<const RobotModel> m
   if (task_.q_above.size() != 0) {
     model_->forwardKinematics(data_, task_.q_above);
     x_above_ = model_->toolPoint(data_);
+    hover_influence_ = hoverInfluence(belt_);
     diag_.above = true;
     diag_.q_d = task_.q_above;
     diag_.x_d = x_above_;
@@ -304,11 +305,12 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
   d.hover_abandoned = false;
   if (d.above && hover_started_) {
     const double V = dyn_.kinematic().navigation().last().V;  // the last step's, for this destination
-    if (!(std::isfinite(V) && V < hover_best_V_ * (1.0 - 1e-3)) && t - hover_best_t_ >= kHoverStallWindow) {
-      d.hover_abandoned = true;
-    } else if (std::isfinite(V) && V < hover_best_V_ * (1.0 - 1e-3)) {
+    const bool progress = std::isfinite(V) && V < hover_best_V_ * (1.0 - kHoverStallTolerance);
+    if (progress) {
       hover_best_V_ = V;
       hover_best_t_ = t;
+    } else if (t - hover_best_t_ >= kHoverStallWindow) {
+      d.hover_abandoned = true;
     }
   }
   if (d.above && (d.phase != TaskPhase::Approach || (tip - x_above_).norm() <= task_.above_radius ||
@@ -316,7 +318,7 @@ void SurfaceTaskController::advance(double t, const Eigen::Ref<const Eigen::Vect
     d.above = false;
   }
   hover_started_ = true;  // from the next step on, last().V is of an evaluation towards the hover point
-  dyn_.kinematic().navigation().setHoverBarrier(d.above ? hoverInfluence(belt_) : 0.0);
+  dyn_.kinematic().navigation().setHoverBarrier(d.above ? hover_influence_ : 0.0);
 
   auto enter = [&](TaskPhase next) {
     d.phase = next;

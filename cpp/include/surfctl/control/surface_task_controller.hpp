@@ -77,6 +77,8 @@ struct TaskPlan {
 /// s: while the approach heads for its hover point, V that has not fallen by 0.1 % of its best
 /// value for this long gives the hover up (the tool then touches down directly).
 constexpr double kHoverStallWindow = 1.0;
+/// The share of its best value by which V must fall to count as progress towards the hover point.
+constexpr double kHoverStallTolerance = 1e-3;
 
 struct TaskDiagnostics {
   TaskPhase phase = TaskPhase::Approach;
@@ -176,6 +178,7 @@ class SurfaceTaskController {
   Eigen::Vector3d x_above_ = Eigen::Vector3d::Zero();   // the tool point at q_above (when given)
   double hover_best_V_ = 0.0, hover_best_t_ = 0.0;       // the hover stage's progress (kHoverStallWindow)
   bool hover_started_ = false;                           // a step towards the hover point has been evaluated
+  double hover_influence_ = 0.0;                         // d_H of the hover barrier (hoverInfluence of the belt)
   // Cumulative arc length of the target curve on a uniform grid of u (built at construction,
   // read by interpolation per step: allocation-free).
   Eigen::VectorXd arc_;
